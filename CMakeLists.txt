@@ -1,0 +1,110 @@
+cmake_minimum_required(VERSION 3.22)
+project(cdpr VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Modelling, simulation and control of cable-driven parallel robots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CDPR_BUILD_TESTS "Build the test suite" ON)
+option(CDPR_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+option(CDPR_BUILD_APPS "Build the cdpr command-line tool" ON)
+option(CDPR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
+option(CDPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CDPR_TESTS_WITH_IPOPT "Cross-check the QP solver against Ipopt in the tests" ON)
+option(CDPR_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CdprWarnings)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Where the study scripts live, so that `cdpr compare` finds them from the build tree and when
+# installed. The installed location wins when it exists.
+set(CDPR_PYTHON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set(CDPR_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/cdpr/python)
+
+# One static library per layer; layers point one way:
+#   core <- qp, trajectory <- model <- tension <- control <- sim <- io <- apps
+function(cdpr_add_layer name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT sources)
+    set(empty ${CMAKE_CURRENT_BINARY_DIR}/generated/${name}_empty.cpp)
+    file(WRITE ${empty} "// layer ${name} has no sources yet\n")
+    set(sources ${empty})
+  endif()
+  add_library(cdpr_${name} ${sources})
+  add_library(cdpr::${name} ALIAS cdpr_${name})
+  set_target_properties(cdpr_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(cdpr_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(cdpr_${name} PUBLIC cxx_std_20)
+  foreach(dep ${ARG_DEPS})
+    target_link_libraries(cdpr_${name} PUBLIC cdpr_${dep})
+  endforeach()
+  target_link_libraries(cdpr_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  cdpr_set_warnings(cdpr_${name})
+  set_property(GLOBAL APPEND PROPERTY CDPR_LAYERS cdpr_${name})
+endfunction()
+
+cdpr_add_layer(core PUBLIC_LIBS Eigen3::Eigen)
+cdpr_add_layer(qp DEPS core)
+cdpr_add_layer(trajectory DEPS core)
+cdpr_add_layer(model DEPS core)
+cdpr_add_layer(tension DEPS model qp)
+cdpr_add_layer(control DEPS tension trajectory)
+cdpr_add_layer(sim DEPS control)
+cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(cdpr_io PRIVATE
+  CDPR_PYTHON_SOURCE_DIR="${CDPR_PYTHON_SOURCE_DIR}"
+  CDPR_PYTHON_INSTALL_DIR="${CDPR_PYTHON_INSTALL_DIR}")
+
+add_library(cdpr_cdpr INTERFACE)
+add_library(cdpr::cdpr ALIAS cdpr_cdpr)
+set_target_properties(cdpr_cdpr PROPERTIES EXPORT_NAME cdpr)
+target_link_libraries(cdpr_cdpr INTERFACE cdpr_io)
+
+if(CDPR_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(CDPR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CDPR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+if(CDPR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+# Install and export, so another CMake project can `find_package(cdpr)`.
+include(CMakePackageConfigHelpers)
+get_property(cdpr_layers GLOBAL PROPERTY CDPR_LAYERS)
+install(TARGETS ${cdpr_layers} cdpr_cdpr EXPORT cdprTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/cdpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cdpr/python
+        PATTERN "__pycache__" EXCLUDE)
+install(EXPORT cdprTargets NAMESPACE cdpr:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdpr)
+configure_package_config_file(cmake/cdprConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdpr)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdpr)

@@ -1,0 +1,6 @@
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cdpr/*.cpp)
+add_executable(cdpr_cli ${app_sources})
+set_target_properties(cdpr_cli PROPERTIES OUTPUT_NAME cdpr RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(cdpr_cli PRIVATE cdpr::cdpr CLI11::CLI11 nlohmann_json::nlohmann_json)
+cdpr_set_warnings(cdpr_cli)
+install(TARGETS cdpr_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

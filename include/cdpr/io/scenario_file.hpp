@@ -1,0 +1,39 @@
+#pragma once
+//! Scenario files (YAML, ../shared/spec/interfaces.md "Scenario file"), fully validated like robot
+//! files. Gains given as a scalar mean "that value times the identity"; a list gives the diagonal.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cdpr/control/mpc.hpp"
+#include "cdpr/control/pid_plus.hpp"
+#include "cdpr/control/sliding_mode.hpp"
+#include "cdpr/sim/simulation.hpp"
+#include "cdpr/tension/tension_distribution.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+
+namespace cdpr::io {
+
+struct Scenario {
+  std::string path;        //!< the scenario file
+  std::string robot_path;  //!< resolved relative to the scenario file
+  std::shared_ptr<const model::RobotModel> robot;
+  trajectory::LineTrajectoryConfig trajectory;
+  sim::SimulationConfig simulation;  //!< control_period, disturbances (+ defaults for the rest)
+  tension::TensionSettings tension;
+  std::optional<control::PidPlusGains> pid_plus;
+  std::optional<control::SlidingModeGains> smc;
+  std::optional<control::MpcSettings> mpc;
+
+  //! Names of the controllers the scenario configures, in the order pid_plus, smc, mpc.
+  std::vector<std::string> controller_names() const;
+};
+
+Scenario load_scenario(const std::string& path);
+
+//! Builds the named controller ("pid_plus", "smc", "mpc") from the scenario. Throws InputError
+//! (field "controllers.NAME") when the scenario does not configure it.
+std::unique_ptr<control::Controller> make_controller(const Scenario& scenario, const std::string& name);
+
+}  // namespace cdpr::io

@@ -1,0 +1,59 @@
+#pragma once
+//! The robot: drawing points, attachment points, platform inertia and tension limits. Built once
+//! from a RobotDescription, validated in its constructor, never changed afterwards (Pinocchio's
+//! Model idea: algorithms take `const RobotModel&` and write into preallocated data).
+#include <string>
+#include <vector>
+
+#include "cdpr/core/types.hpp"
+
+namespace cdpr::model {
+
+//! One cable: drawing point A_i (world frame) and attachment point B_i (platform frame).
+struct CableDescription {
+  Vector3 anchor_world = Vector3::Zero();         //!< A_i, m, world frame
+  Vector3 attachment_platform = Vector3::Zero();  //!< B_i, m, platform frame (from the reference point)
+  double tension_min = 0.0;                       //!< N
+  double tension_max = 0.0;                       //!< N
+};
+
+//! Plain data, as read from a robot file; RobotModel validates it.
+struct RobotDescription {
+  std::string name;
+  double gravity = 9.81;                              //!< m/s², along −z of the world frame
+  double mass = 0.0;                                  //!< kg
+  Vector3 com_platform = Vector3::Zero();             //!< m, reference point → CoM, platform frame
+  Matrix3 inertia_com_platform = Matrix3::Identity();  //!< kg·m², about the CoM, platform frame
+  std::vector<CableDescription> cables;
+};
+
+class RobotModel {
+ public:
+  //! Validates everything and throws cdpr::InputError naming the field (for example
+  //! "platform.inertia" or "cables[3].anchor") with the value and what was expected: m ≥ 6
+  //! cables, finite numbers, gravity ≥ 0, mass > 0, inertia symmetric positive definite,
+  //! 0 ≤ min < max tension, distinct anchors, distinct attachments.
+  explicit RobotModel(RobotDescription description);
+
+  const RobotDescription& description() const noexcept { return description_; }
+  const std::string& name() const noexcept { return description_.name; }
+  int num_cables() const noexcept { return static_cast<int>(description_.cables.size()); }
+  double mass() const noexcept { return description_.mass; }
+  double gravity() const noexcept { return description_.gravity; }
+  const Vector3& com_platform() const noexcept { return description_.com_platform; }
+  const Matrix3& inertia_com_platform() const noexcept { return description_.inertia_com_platform; }
+
+  const Matrix3X& anchors_world() const noexcept { return anchors_world_; }              //!< 3×m
+  const Matrix3X& attachments_platform() const noexcept { return attachments_platform_; }  //!< 3×m
+  const VectorX& tension_min() const noexcept { return tension_min_; }                     //!< m, N
+  const VectorX& tension_max() const noexcept { return tension_max_; }                     //!< m, N
+
+ private:
+  RobotDescription description_;
+  Matrix3X anchors_world_;
+  Matrix3X attachments_platform_;
+  VectorX tension_min_;
+  VectorX tension_max_;
+};
+
+}  // namespace cdpr::model

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs everything cdpr needs to build, test and draw its figures: Debian packages only.
+# Used by the README and by .ci/run. Safe to run again.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  coinor-libipopt-dev            # independent QP solver, for the cross-check tests only
+  clang libclang-rt-14-dev       # libFuzzer target of the YAML loaders
+  python3 python3-matplotlib python3-numpy   # figures of `cdpr compare`
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "installing: ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The whole test suite, as CI runs it: dependencies, a Release build with warnings as errors and
+# its tests, then the same tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the
+# fuzz target of the YAML loaders for a bounded time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+
+echo "== Release build and tests"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON >/dev/null
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+echo "== Sanitizer build (ASan + UBSan) and tests"
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPR_SANITIZE=ON \
+  -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-sanitize -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow
+
+if [ -f scripts/fuzz.sh ]; then
+  echo "== Fuzzing the YAML loaders"
+  bash scripts/fuzz.sh
+fi

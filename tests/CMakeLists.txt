@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers (matrix comparison, seeded random robots, the example file paths).
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paths.cpp @ONLY)
+add_library(cdpr_test_support STATIC ${support_sources} ${CMAKE_CURRENT_BINARY_DIR}/generated/paths.cpp)
+target_include_directories(cdpr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cdpr_test_support PUBLIC cdpr::cdpr GTest::gtest GTest::gtest_main)
+
+# One test program per layer: tests/<layer>/*_test.cpp.
+function(cdpr_add_layer_tests layer)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(cdpr_${layer}_tests ${sources})
+  target_link_libraries(cdpr_${layer}_tests PRIVATE cdpr_test_support ${ARG_LIBS})
+  cdpr_set_warnings(cdpr_${layer}_tests)
+  gtest_discover_tests(cdpr_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endfunction()
+
+foreach(layer core trajectory model tension control sim io)
+  cdpr_add_layer_tests(${layer})
+endforeach()
+
+# The QP tests cross-check against Ipopt (Debian coinor-libipopt-dev), for the tests only.
+set(qp_test_libs "")
+if(CDPR_TESTS_WITH_IPOPT)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+  set(qp_test_libs PkgConfig::IPOPT)
+endif()
+cdpr_add_layer_tests(qp LIBS ${qp_test_libs})
+if(TARGET cdpr_qp_tests AND CDPR_TESTS_WITH_IPOPT)
+  target_compile_definitions(cdpr_qp_tests PRIVATE CDPR_TESTS_WITH_IPOPT=1)
+endif()
+
+# End-to-end tests of the command-line tool.
+if(CDPR_BUILD_APPS)
+  cdpr_add_layer_tests(apps)
+  if(TARGET cdpr_apps_tests)
+    target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_CLI_PATH="$<TARGET_FILE:cdpr_cli>")
+    add_dependencies(cdpr_apps_tests cdpr_cli)
+  endif()
+endif()
