@@ -45,3 +45,11 @@ if(CDPR_BUILD_APPS)
     add_dependencies(cdpr_apps_tests cdpr_cli)
   endif()
 endif()
+
+# The figures and report of `cdpr compare` (python/cdpr_study), on synthetic study folders.
+# Debian's /usr/bin/python3 is the interpreter that sees python3-matplotlib.
+add_test(NAME cdpr_study_python
+         COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(cdpr_study_python PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CDPR_PYTHON_SOURCE_DIR};MPLBACKEND=Agg"
+  LABELS "python;slow" TIMEOUT 900)

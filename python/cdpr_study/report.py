@@ -1,0 +1,308 @@
+"""report.md: the scenario in words, the metrics, the figures and the paper's claims."""
+
+import math
+
+from . import claims as claim_rules
+from .figures import TENSION_WINDOW_AFTER, TENSION_WINDOW_BEFORE
+from .units import controller_label, metric_units, sig
+
+VERDICT_MARKUP = {
+    claim_rules.HOLDS: "**holds**",
+    claim_rules.FAILS: "**does not hold**",
+    claim_rules.NOT_APPLICABLE: "not applicable",
+}
+
+
+def _cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _row(cells):
+    return "| " + " | ".join(_cell(c) for c in cells) + " |"
+
+
+def _table(header, rows, align=None):
+    align = align or ["---"] * len(header)
+    return "\n".join([_row(header), "| " + " | ".join(align) + " |", *(_row(r) for r in rows)])
+
+
+def _num(value):
+    """A scenario number as given (shortest round-trip form, no trailing '.0')."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if value.is_integer() and abs(value) < 1e15:
+            return str(int(value))
+        return repr(value)
+    if isinstance(value, list):
+        return "[" + ", ".join(_num(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_num(v)}" for k, v in value.items()) + "}"
+    return str(value)
+
+
+def _bound_text(bound):
+    if isinstance(bound, list):
+        if len(set(bound)) == 1:
+            return f"{_num(bound[0])} N (every cable)"
+        return f"{_num(bound)} N (cables 1 … {len(bound)})"
+    return f"{_num(bound)} N"
+
+
+def _scenario_section(study):
+    s = study.scenario
+    lines = ["## Scenario", ""]
+    robot = f"**{s.robot_name}**" if s.robot_name else "(unnamed)"
+    robot += f" (`{s.robot_path}`)" if s.robot_path else ""
+    lines.append(f"- **Robot:** {robot}, driven by {s.num_cables} cables.")
+    lines.append(
+        f"- **Tension limits:** τmin = {_bound_text(s.tension_min)}, τmax = {_bound_text(s.tension_max)}"
+        + (
+            f"; MPC tension-rate cap {_num(s.max_tension_rate)} N/s ({sig(s.max_tension_rate * 1e-3)} kN/s)."
+            if s.max_tension_rate is not None
+            else "; no tension-rate cap (no MPC in the scenario)."
+        )
+    )
+    lines.append(
+        f"- **Control period:** T = {_num(s.control_period)} s ({sig(1.0 / s.control_period)} Hz), the sample time "
+        "of every controller and the MPC prediction step."
+    )
+    tr = s.trajectory
+    if tr:
+        start, goal = tr.get("start"), tr.get("goal")
+        text = "- **Trajectory:** a straight line, time-optimal under the bounds, rest to rest"
+        if isinstance(start, list) and isinstance(goal, list) and len(start) >= 3 and len(goal) >= 3:
+            try:
+                distance = math.dist([float(v) for v in start[:3]], [float(v) for v in goal[:3]])
+                text += (
+                    f", from pose {_num(start)} to {_num(goal)} (x, y, z in m, roll, pitch, yaw in rad; "
+                    f"{sig(distance)} m of travel)"
+                )
+            except (TypeError, ValueError):
+                text += f", from {_num(start)} to {_num(goal)}"
+        bounds = [
+            (key, unit)
+            for key, unit in (("max_velocity", "m/s"), ("max_acceleration", "m/s²"), ("max_jerk", "m/s³"))
+            if key in tr
+        ]
+        if bounds:
+            text += "; bounds " + ", ".join(f"{key.replace('_', ' ')} {_num(tr[key])} {unit}" for key, unit in bounds)
+        if "hold" in tr:
+            text += f"; then {_num(tr['hold'])} s at rest at the goal"
+        if "duration" in tr:
+            duration = tr["duration"]
+            duration = sig(float(duration)) if isinstance(duration, (int, float)) else _num(duration)
+            text += f"; {duration} s simulated in all"
+        lines.append(text + ".")
+    if s.disturbances:
+        for i, d in enumerate(s.disturbances, start=1):
+            force = d.wrench[:3]
+            moment = d.wrench[3:]
+            magnitude = math.sqrt(sum(f * f for f in force))
+            lines.append(
+                f"- **Disturbance {i}:** force {_num(force)} N (‖f‖ = {sig(magnitude)} N) and moment {_num(moment)} N·m "
+                f"at the platform reference point, world frame, from t = {_num(d.start)} s for {_num(d.duration)} s "
+                f"(impulse {sig(magnitude * d.duration)} N·s)."
+            )
+    else:
+        lines.append("- **Disturbances:** none.")
+    if s.controllers:
+        lines += ["", "Controllers and their gains (scalars mean that value times the identity):", ""]
+        rows = []
+        for name, gains in s.controllers.items():
+            if isinstance(gains, dict):
+                text = ", ".join(f"{k} = {_num(v)}" for k, v in gains.items())
+            else:
+                text = _num(gains)
+            ran = "yes" if name in study.runs else "no"
+            rows.append([controller_label(name), f"`{name}`", text, ran])
+        lines.append(_table(["controller", "key", "gains", "in this comparison"], rows))
+    lines += ["", "Assumptions (where the paper is silent or the stand-in differs):", ""]
+    if s.assumptions:
+        lines += [f"- {a}" for a in s.assumptions]
+    else:
+        lines.append("- none stated in scenario.json.")
+    return lines
+
+
+def _metrics_section(study):
+    order = study.controllers
+    lines = [
+        "## Metrics",
+        "",
+        "The numbers of `metrics.csv`, exactly as written there (SI units), with the value in a handier unit "
+        "in parentheses. Definitions (cdpr's contract, \"metrics.json\"), over all samples k and cables i, "
+        "with T the control period:",
+        "",
+        "- e_trans = ‖p_ref − p‖ and e_rot = the angle of R_ref·Rᵀ; max and RMS over the samples;",
+        "- max_tension_rate = max over k ≥ 1 and i of |τ_i(k) − τ_i(k−1)| / T; max_rms_tension_rate = max over i "
+        "of the RMS over k of that rate;",
+        "- energy = Σ_k |l̇(k)ᵀ τ(k)| · T, l̇ the cable length rates;",
+        "- control_time: wall time of one controller step.",
+        "",
+    ]
+    header = ["metric [SI unit]"] + [controller_label(n) for n in order]
+    rows = []
+    status_row = ["run"]
+    for name in order:
+        run = study.runs[name]
+        status_row.append(
+            "completed" if run.complete else f"⚠ **{run.status}**, stopped at t = {sig(run.stop_time)} s (complete = false)"
+        )
+    rows.append(status_row)
+    for column in study.metrics_columns:
+        si, display, factor, description = metric_units(column)
+        first = f"{column} [{si}]" if si else column
+        cells = [first]
+        for name in order:
+            raw = study.runs[name].metrics_row[column]
+            value = float(raw)
+            if display != si and math.isfinite(value):
+                cells.append(f"{raw} ({sig(value * factor)} {display})")
+            else:
+                cells.append(raw)
+        rows.append(cells)
+    lines.append(_table(header, rows, ["---"] + ["---:"] * len(order)))
+    return lines
+
+
+def _figures_section(study):
+    s = study.scenario
+    lines = ["## Figures", ""]
+    window = (
+        f"from {_num(TENSION_WINDOW_BEFORE)} s before to {_num(TENSION_WINDOW_AFTER)} s after the start of the disturbance"
+        if s.disturbances
+        else "over the whole run"
+    )
+    figures = [
+        (
+            "fig3_errors",
+            "Fig. 3 — tracking errors",
+            "(a) translation error norm e_trans [mm] and (b) rotation error norm e_rot [mrad] versus time, every "
+            "controller; the grey band is the disturbance. Right: zoom on the disturbance.",
+        ),
+        (
+            "fig4_metrics",
+            "Fig. 4 — comparative metrics",
+            "(a) maximum and (b) RMS translation error, (c) maximum cable tension with τmax, (d) maximum tension rate "
+            "with the MPC rate cap, (e) maximum over cables of the RMS tension rate, (f) consumed energy.",
+        ),
+        (
+            "fig5_tensions",
+            "Fig. 5 — cable tensions",
+            f"The {s.num_cables} cable tensions [kN] of each controller {window}, with τmin and τmax (dashed).",
+        ),
+    ]
+    for name, title, caption in figures:
+        lines += [f"### {title}", "", f"![{title}]({name}.png)", "", f"{caption} Vector version: [{name}.svg]({name}.svg).", ""]
+    return lines
+
+
+def _response_section(study, responses):
+    s = study.scenario
+    lines = ["## Response to the disturbance", ""]
+    if not s.disturbances:
+        return lines + ["The scenario has no disturbance.", ""]
+    t_d = s.disturbances[0].start
+    lines += [
+        f"Measured after the first disturbance (t_d = {_num(t_d)} s) until "
+        + ("the next disturbance." if len(s.disturbances) > 1 else "the end of the run.")
+        + " Definitions:",
+        "",
+        f"- *pre-disturbance level* e_pre: the largest e_trans over [t_d − {_num(claim_rules.PRE_WINDOW)} s, t_d);",
+        "- *peak* e_peak: the largest e_trans after t_d;",
+        f"- *settling band*: e_trans ≤ e_pre + max({_num(claim_rules.SETTLING_BAND_FRACTION * 100)} % · (e_peak − e_pre), "
+        f"{sig(claim_rules.SETTLING_BAND_FLOOR * 1e3)} mm);",
+        "- *settling time*: the time of the last sample above the band, minus t_d (0 if e_trans never leaves it; "
+        "\"not settled\" if it is still above the band at the end of the record);",
+        "- *dominant axis*: the translation axis whose deviation d = (p − p_ref) − (its mean over the "
+        "pre-disturbance window) has the largest magnitude after t_d;",
+        f"- *zero crossings*: sign changes of that d between +h and −h, h = "
+        f"{_num(claim_rules.CROSSING_HYSTERESIS_FRACTION * 100)} % of max|d| (the hysteresis ignores ripple); the "
+        f"response is *oscillatory* with {claim_rules.OSCILLATORY_CROSSINGS} or more crossings (it overshoots and swings "
+        "back past the equilibrium).",
+        "",
+    ]
+    rows = []
+    for name in study.controllers:
+        r = responses.get(name)
+        if r is None:
+            rows.append([controller_label(name), "–", "–", "–", "run stopped before t_d", "–", "–", "–"])
+            continue
+        settle = "not settled" if r.settling_time is None else sig(r.settling_time)
+        rows.append(
+            [
+                controller_label(name),
+                sig(r.pre_level * 1e3),
+                f"{sig(r.peak * 1e3)} at {sig(r.peak_time)} s",
+                sig(r.threshold * 1e3),
+                settle,
+                r.axis,
+                str(r.crossings),
+                "yes" if r.oscillatory else "no",
+            ]
+        )
+    header = [
+        "controller",
+        "e_pre [mm]",
+        "e_peak [mm]",
+        "band edge [mm]",
+        "settling time [s]",
+        "dominant axis",
+        "zero crossings",
+        "oscillatory",
+    ]
+    lines.append(_table(header, rows, ["---", "---:", "---:", "---:", "---:", "---", "---:", "---"]))
+    return lines + [""]
+
+
+def _claims_section(study, claims):
+    lines = [
+        "## The paper's claims",
+        "",
+        "Section 4 of the paper, claim by claim, against the numbers above. A claim is *not applicable* when a "
+        "controller it names did not run. \"Largest\" and \"smallest\" are strict, over all controllers in this "
+        "comparison; a tolerance \"within x %\" means |value − target| ≤ x % of the target.",
+        "",
+    ]
+    rows = [[str(c.number), c.statement, c.measured, VERDICT_MARKUP[c.verdict]] for c in claims]
+    lines.append(_table(["#", "claim of the paper", "measured by cdpr", "verdict"], rows))
+    counts = {v: sum(c.verdict == v for c in claims) for v in VERDICT_MARKUP}
+    lines += [
+        "",
+        f"Summary: {counts[claim_rules.HOLDS]} of {len(claims)} claims hold, {counts[claim_rules.FAILS]} do not hold, "
+        f"{counts[claim_rules.NOT_APPLICABLE]} not applicable.",
+        "",
+    ]
+    return lines
+
+
+def render_report(study, responses, claims, warnings):
+    s = study.scenario
+    lines = [f"# cdpr compare — {s.name}", ""]
+    source = f"scenario `{s.path}`" if s.path else "the scenario"
+    lines += [
+        f"Disturbance-rejection comparison of {', '.join(controller_label(n) for n in study.controllers)} on {source}, "
+        "after Section 4 of \"Model Predictive Control of Large-Dimension Cable-Driven Parallel Robots\". "
+        "Every number comes from the files in this folder.",
+        "",
+    ]
+    incomplete = [n for n in study.controllers if not study.runs[n].complete]
+    if incomplete or warnings:
+        lines += ["## ⚠ Warnings", ""]
+        for name in incomplete:
+            run = study.runs[name]
+            lines.append(
+                f"- **{controller_label(name)} did not complete** (status \"{run.status}\", stopped at "
+                f"t = {sig(run.stop_time)} s): its metrics cover only the samples before it stopped."
+            )
+        lines += [f"- {w}" for w in warnings]
+        lines.append("")
+    lines += _scenario_section(study) + [""]
+    lines += _metrics_section(study) + [""]
+    lines += _figures_section(study)
+    lines += _response_section(study, responses)
+    lines += _claims_section(study, claims)
+    return "\n".join(lines)
