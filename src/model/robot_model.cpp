@@ -1,0 +1,112 @@
+#include "cdpr/model/robot_model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "cdpr/core/error.hpp"
+
+namespace cdpr::model {
+namespace {
+
+// Two drawing (or attachment) points closer than this are one point: a typo in the file, and a
+// robot whose wrench matrix has two equal columns.
+constexpr double kDistinctPointTolerance_m = 1e-9;
+// Inertia symmetry is checked relative to its largest entry (files carry rounded decimals).
+constexpr double kInertiaSymmetryRelTol = 1e-9;
+
+std::string format_vector(const Vector3& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
+         "]";
+}
+
+std::string format_matrix(const Matrix3& m) {
+  std::string s = "[";
+  for (int r = 0; r < 3; ++r) {
+    if (r > 0) s += ", ";
+    s += format_vector(m.row(r).transpose());
+  }
+  return s + "]";
+}
+
+std::string cable_field(std::size_t index, const char* leaf) {
+  return "cables[" + std::to_string(index) + "]." + leaf;
+}
+
+void check_finite_vector(const Vector3& v, const std::string& field) {
+  if (!v.allFinite()) throw InputError(field, format_vector(v), "3 finite numbers");
+}
+
+void validate(const RobotDescription& d) {
+  if (!std::isfinite(d.gravity) || d.gravity < 0.0)
+    throw InputError("gravity", format_number(d.gravity), "a finite number >= 0 (m/s^2)");
+  if (!std::isfinite(d.mass) || d.mass <= 0.0)
+    throw InputError("platform.mass", format_number(d.mass), "a finite number > 0 (kg)");
+  check_finite_vector(d.com_platform, "platform.com");
+
+  const Matrix3& inertia = d.inertia_com_platform;
+  if (!inertia.allFinite())
+    throw InputError("platform.inertia", format_matrix(inertia), "finite numbers");
+  const double scale = inertia.cwiseAbs().maxCoeff();
+  if ((inertia - inertia.transpose()).cwiseAbs().maxCoeff() > kInertiaSymmetryRelTol * scale)
+    throw InputError("platform.inertia", format_matrix(inertia), "a symmetric matrix");
+  // Positive definite, with some margin so that M stays invertible in floating point.
+  const Eigen::SelfAdjointEigenSolver<Matrix3> eigen(0.5 * (inertia + inertia.transpose()),
+                                                     Eigen::EigenvaluesOnly);
+  const double smallest = eigen.eigenvalues().minCoeff();
+  if (!(smallest > 1e-12 * scale))
+    throw InputError(
+        "platform.inertia",
+        format_matrix(inertia) + " (smallest eigenvalue " + format_number(smallest) + ")",
+        "a positive definite matrix (kg*m^2)");
+
+  if (d.cables.size() < 6)
+    throw InputError("cables", std::to_string(d.cables.size()) + " cables",
+                     "at least 6 cables (6 degrees of freedom)");
+
+  for (std::size_t i = 0; i < d.cables.size(); ++i) {
+    const CableDescription& c = d.cables[i];
+    check_finite_vector(c.anchor_world, cable_field(i, "anchor"));
+    check_finite_vector(c.attachment_platform, cable_field(i, "attachment"));
+    if (!std::isfinite(c.tension_min) || c.tension_min < 0.0)
+      throw InputError(cable_field(i, "tension.min"), format_number(c.tension_min),
+                       "a finite number >= 0 (N)");
+    if (!std::isfinite(c.tension_max) || !(c.tension_max > c.tension_min))
+      throw InputError(cable_field(i, "tension.max"), format_number(c.tension_max),
+                       "a finite number > tension.min = " + format_number(c.tension_min) + " (N)");
+    for (std::size_t j = 0; j < i; ++j) {
+      const CableDescription& other = d.cables[j];
+      if ((c.anchor_world - other.anchor_world).norm() <= kDistinctPointTolerance_m)
+        throw InputError(cable_field(i, "anchor"),
+                         format_vector(c.anchor_world) + ", the same as cables[" +
+                             std::to_string(j) + "].anchor",
+                         "distinct drawing points");
+      if ((c.attachment_platform - other.attachment_platform).norm() <= kDistinctPointTolerance_m)
+        throw InputError(cable_field(i, "attachment"),
+                         format_vector(c.attachment_platform) + ", the same as cables[" +
+                             std::to_string(j) + "].attachment",
+                         "distinct attachment points");
+    }
+  }
+}
+
+}  // namespace
+
+RobotModel::RobotModel(RobotDescription description) : description_(std::move(description)) {
+  validate(description_);
+  const auto m = static_cast<Eigen::Index>(description_.cables.size());
+  anchors_world_.resize(3, m);
+  attachments_platform_.resize(3, m);
+  tension_min_.resize(m);
+  tension_max_.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const CableDescription& c = description_.cables[static_cast<std::size_t>(i)];
+    anchors_world_.col(i) = c.anchor_world;
+    attachments_platform_.col(i) = c.attachment_platform;
+    tension_min_[i] = c.tension_min;
+    tension_max_[i] = c.tension_max;
+  }
+}
+
+}  // namespace cdpr::model
