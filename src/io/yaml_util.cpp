@@ -1,0 +1,277 @@
+#include "yaml_util.hpp"
+
+#include <yaml-cpp/depthguard.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace cdpr::io::detail {
+namespace {
+
+constexpr std::size_t kMaxValueText = 40;  // longer scalars are cut in messages
+
+std::string join_keys(std::initializer_list<std::string_view> keys) {
+  std::string s;
+  for (std::string_view k : keys) {
+    if (!s.empty()) s += ", ";
+    s += k;
+  }
+  return s;
+}
+
+// Control characters from a file must not garble a one-line message.
+std::string printable(const std::string& text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (byte < 0x20 || byte == 0x7f) {
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+// A number must be written as one: a plain (unquoted) scalar.
+bool is_plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
+}  // namespace
+
+std::string child_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+std::string index_path(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+int line_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return -1;  // also false for invalid (zombie) nodes, without throwing
+  const YAML::Mark mark = node.Mark();
+  return mark.is_null() ? -1 : mark.line + 1;
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined()) return "nothing";
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Scalar: {
+      std::string text = node.Scalar();
+      if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText) + "...";
+      text = printable(text);
+      return node.Tag() == "!" ? "\"" + text + "\"" : text;
+    }
+    default:
+      return "nothing";
+  }
+}
+
+void fail(const YAML::Node& node, const std::string& field, const std::string& expected,
+          const std::string& file) {
+  throw InputError(field, describe(node), expected, file, line_of(node));
+}
+
+void fail(const YAML::Node& node, const std::string& field, const std::string& value,
+          const std::string& expected, const std::string& file) {
+  throw InputError(field, value, expected, file, line_of(node));
+}
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::path fs_path(path);
+  if (!std::filesystem::exists(fs_path, ec))
+    throw InputError("", "no such file", "an existing, readable " + what, path);
+  if (std::filesystem::is_directory(fs_path, ec))
+    throw InputError("", "a directory", "an existing, readable " + what, path);
+  std::ifstream in(fs_path, std::ios::binary);
+  if (!in) {
+    throw InputError("", std::string("a file that cannot be opened (") + std::strerror(errno) + ")",
+                     "an existing, readable " + what, path);
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError("", "a read error", "an existing, readable " + what, path);
+  return text.str();
+}
+
+InputError from_yaml_exception(const YAML::Exception& error, const std::string& file) {
+  const int line = error.mark.is_null() ? -1 : error.mark.line + 1;
+  if (dynamic_cast<const YAML::DeepRecursion*>(&error) != nullptr)
+    return InputError("YAML syntax", "nesting too deep", "valid YAML of reasonable depth", file,
+                      line);
+  if (dynamic_cast<const YAML::ParserException*>(&error) != nullptr)
+    return InputError("YAML syntax", printable(error.msg), "valid YAML", file, line);
+  return InputError("", "unreadable YAML (" + error.msg + ")", "the documented file format", file,
+                    line);
+}
+
+YAML::Node parse_document(const std::string& text, const std::string& file) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& error) {
+    throw from_yaml_exception(error, file);
+  }
+  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
+  if (documents.size() > 1)
+    throw InputError("YAML syntax", std::to_string(documents.size()) + " documents",
+                     "one YAML document", file, line_of(documents[1]));
+  return documents.front();
+}
+
+void require_map(const YAML::Node& node, const std::string& path, const std::string& file,
+                 std::initializer_list<std::string_view> keys) {
+  if (node.IsMap()) return;
+  const std::string expected =
+      keys.size() == 0 ? std::string("a map") : "a map with keys " + join_keys(keys);
+  fail(node, path.empty() ? std::string("document") : path, expected, file);
+}
+
+void check_keys(const YAML::Node& map, std::initializer_list<std::string_view> allowed,
+                const std::string& path, const std::string& file) {
+  require_map(map, path, file, allowed);
+  std::set<std::string> seen;
+  for (const auto& entry : map) {
+    const YAML::Node& key = entry.first;
+    if (!key.IsScalar())
+      fail(key, child_path(path, "<key>"), describe(key) + " as a key",
+           "one of " + join_keys(allowed), file);
+    const std::string name = printable(key.Scalar());
+    bool known = false;
+    for (std::string_view a : allowed) known = known || a == name;
+    if (!known)
+      fail(key, child_path(path, name), "an unknown key", "one of " + join_keys(allowed), file);
+    if (!seen.insert(name).second)
+      fail(key, child_path(path, name), "a repeated key", "each key at most once", file);
+  }
+}
+
+YAML::Node optional(const YAML::Node& map, std::string_view key) {
+  if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node const_map = map;  // the const operator[] never inserts
+  const YAML::Node child = const_map[std::string(key)];
+  if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+  return child;
+}
+
+YAML::Node require(const YAML::Node& map, std::string_view key, const std::string& path,
+                   const std::string& file, const std::string& expected) {
+  require_map(map, path, file);
+  YAML::Node child = optional(map, key);
+  if (!child.IsDefined()) fail(map, child_path(path, key), "nothing", expected, file);
+  if (child.IsNull()) fail(child, child_path(path, key), "null", expected, file);
+  return child;
+}
+
+double read_number(const YAML::Node& node, const std::string& field, const std::string& file) {
+  double value = 0.0;
+  if (!is_plain_scalar(node) || !YAML::convert<double>::decode(node, value))
+    fail(node, field, "a finite number", file);
+  if (!std::isfinite(value)) fail(node, field, "a finite number", file);
+  return value;
+}
+
+double read_number_at_least(const YAML::Node& node, const std::string& field,
+                            const std::string& file, double lower, bool strict,
+                            const std::string& unit) {
+  const std::string expected = std::string("a finite number ") + (strict ? "> " : ">= ") +
+                               format_number(lower) + (unit.empty() ? "" : " (" + unit + ")");
+  double value = 0.0;
+  if (!is_plain_scalar(node) || !YAML::convert<double>::decode(node, value) ||
+      !std::isfinite(value))
+    fail(node, field, expected, file);
+  if (strict ? !(value > lower) : !(value >= lower)) fail(node, field, expected, file);
+  return value;
+}
+
+long long read_integer(const YAML::Node& node, const std::string& field, const std::string& file) {
+  long long value = 0;
+  if (!is_plain_scalar(node)) fail(node, field, "an integer", file);
+  const std::string& text = node.Scalar();
+  // Only optional sign and decimal digits: yaml-cpp would also take hex and octal forms.
+  std::size_t start = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
+  bool digits = text.size() > start;
+  for (std::size_t i = start; i < text.size(); ++i)
+    digits = digits && text[i] >= '0' && text[i] <= '9';
+  if (!digits || !YAML::convert<long long>::decode(node, value))
+    fail(node, field, "an integer", file);
+  return value;
+}
+
+bool read_bool(const YAML::Node& node, const std::string& field, const std::string& file) {
+  bool value = false;
+  if (!is_plain_scalar(node) || !YAML::convert<bool>::decode(node, value))
+    fail(node, field, "true or false", file);
+  return value;
+}
+
+std::string read_string(const YAML::Node& node, const std::string& field, const std::string& file) {
+  if (!node.IsScalar()) fail(node, field, "a string", file);
+  return node.Scalar();
+}
+
+VectorX read_vector(const YAML::Node& node, const std::string& field, const std::string& file,
+                    Eigen::Index size) {
+  const std::string expected = size < 0 ? std::string("a list of finite numbers")
+                                        : "a list of " + std::to_string(size) + " finite numbers";
+  if (!node.IsSequence()) fail(node, field, expected, file);
+  const auto count = static_cast<Eigen::Index>(node.size());
+  if ((size >= 0 && count != size) || count == 0) fail(node, field, expected, file);
+  VectorX v(count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const YAML::Node item = node[static_cast<std::size_t>(i)];
+    v[i] = read_number(item, index_path(field, static_cast<std::size_t>(i)), file);
+  }
+  return v;
+}
+
+Vector3 read_vector3(const YAML::Node& node, const std::string& field, const std::string& file) {
+  return read_vector(node, field, file, 3);
+}
+
+Vector6 read_vector6(const YAML::Node& node, const std::string& field, const std::string& file) {
+  return read_vector(node, field, file, 6);
+}
+
+Matrix3 read_matrix3_or_diag(const YAML::Node& node, const std::string& field,
+                             const std::string& file) {
+  const std::string expected = "3 numbers (the diagonal) or 3 rows of 3 numbers";
+  if (!node.IsSequence() || node.size() != 3) fail(node, field, expected, file);
+  bool all_rows = true, all_scalars = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    all_rows = all_rows && node[i].IsSequence();
+    all_scalars = all_scalars && node[i].IsScalar();
+  }
+  if (all_scalars) return read_vector3(node, field, file).asDiagonal();
+  if (!all_rows) fail(node, field, "a mix of numbers and rows", expected, file);
+  Matrix3 m;
+  for (std::size_t i = 0; i < 3; ++i)
+    m.row(static_cast<Eigen::Index>(i)) =
+        read_vector3(node[i], index_path(field, i), file).transpose();
+  return m;
+}
+
+VectorX read_scalar_or_diagonal(const YAML::Node& node, const std::string& field,
+                                const std::string& file, Eigen::Index n) {
+  if (node.IsScalar()) return VectorX::Constant(n, read_number(node, field, file));
+  if (node.IsSequence()) return read_vector(node, field, file, n);
+  fail(node, field, "a number or a list of " + std::to_string(n) + " numbers", file);
+}
+
+}  // namespace cdpr::io::detail

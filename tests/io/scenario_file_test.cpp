@@ -1,0 +1,310 @@
+// Scenario files: the example loads with the paper's numbers; every malformed field is rejected
+// with a one-line InputError that names the file, the field and (where known) the line.
+#include "cdpr/io/scenario_file.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cdpr/core/error.hpp"
+#include "support/paths.hpp"
+
+namespace cdpr::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scenario in block style, one field per line, so a test can replace exactly one line.
+const char* const kBase = R"(robot: ../robots/robot.yaml
+control_period: 0.001
+trajectory:
+  start: [2.0, -1.0, 4.0, 0, 0, 0]
+  goal: [2.0, 0.0, 4.5, 0, 0, 0]
+  max_velocity: 0.3
+  max_acceleration: 0.3
+  max_jerk: 1.0
+  hold: 1.0
+disturbances:
+  - start: 2.0
+    duration: 0.1
+    wrench: [55, 55, 550, 0, 0, 0]
+controllers:
+  pid_plus:
+    kp: 71400
+    ki: 71400
+    kd: 71400
+  smc:
+    ce: 2.0e-3
+    cd: 36
+    q: 40
+    k: 0.2
+    boundary_translation: 6.0e-4
+    boundary_rotation: 0.5
+  mpc:
+    horizon: 20
+    weight_pose: 6.0e9
+    weight_velocity: 1.0e-2
+    weight_tension: 2.0e-5
+    max_tension_rate: 8.0e5
+tension_distribution:
+  wrench_weights: [1, 1, 1, 1, 1, 1]
+)";
+
+// A fresh folder with robots/robot.yaml (the example robot) and scenarios/.
+class ScenarioFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static std::atomic<int> counter{0};
+    root_ = fs::temp_directory_path() /
+            ("cdpr_scenario_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(root_ / "robots");
+    fs::create_directories(root_ / "scenarios");
+    fs::copy_file(cdpr::test::example_robot(), root_ / "robots" / "robot.yaml");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(root_, ec);
+  }
+  std::string write(const std::string& text, const std::string& name = "s.yaml") {
+    const fs::path path = root_ / "scenarios" / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  // kBase with the first occurrence of `from` replaced by `to`.
+  static std::string edited(const std::string& from, const std::string& to) {
+    std::string text = kBase;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the base scenario";
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  }
+  fs::path root_;
+};
+
+TEST_F(ScenarioFileTest, ExampleScenarioLoadsWithThePapersNumbers) {
+  const Scenario sc = load_scenario(cdpr::test::example_scenario());
+  EXPECT_EQ(sc.path, cdpr::test::example_scenario());
+  EXPECT_TRUE(fs::equivalent(sc.robot_path, cdpr::test::example_robot()));
+  ASSERT_TRUE(sc.robot);
+  EXPECT_EQ(sc.robot->num_cables(), 8);
+  EXPECT_DOUBLE_EQ(sc.robot->mass(), 1000.0);
+  EXPECT_DOUBLE_EQ(sc.simulation.control_period, 0.001);
+
+  PoseVector start, goal;
+  start << 2.0, -1.0, 4.0, 0.0, 0.0, 0.0;
+  goal << 2.0, 0.0, 4.5, 0.0, 0.0, 0.0;
+  EXPECT_EQ(sc.trajectory.start, start);
+  EXPECT_EQ(sc.trajectory.goal, goal);
+  EXPECT_DOUBLE_EQ(sc.trajectory.limits.max_velocity, 0.3);
+  EXPECT_DOUBLE_EQ(sc.trajectory.limits.max_acceleration, 0.3);
+  EXPECT_DOUBLE_EQ(sc.trajectory.limits.max_jerk, 1.0);
+  EXPECT_DOUBLE_EQ(sc.trajectory.hold, 1.0);
+  EXPECT_EQ(sc.trajectory.rotation_limits.max_velocity, 0.0);  // unset: the linear limits apply
+  // The reference it describes: 0.3/0.3 + 0.3/1 + 1.118/0.3 s of motion, then the 1 s hold.
+  const trajectory::LineTrajectory traj(sc.trajectory);
+  EXPECT_NEAR(traj.duration(), 1.3 + std::sqrt(1.25) / 0.3 + 1.0, 1e-12);
+
+  ASSERT_EQ(sc.simulation.disturbances.size(), 1u);
+  const sim::Disturbance& d = sc.simulation.disturbances[0];
+  EXPECT_DOUBLE_EQ(d.start, 2.0);
+  EXPECT_DOUBLE_EQ(d.duration, 0.1);
+  Vector6 wrench;
+  wrench << 55.0, 55.0, 550.0, 0.0, 0.0, 0.0;
+  EXPECT_EQ(d.wrench, wrench);
+
+  ASSERT_TRUE(sc.pid_plus && sc.smc && sc.mpc);
+  EXPECT_EQ(sc.pid_plus->kp, VectorX::Constant(8, 71400.0));
+  EXPECT_EQ(sc.pid_plus->ki, VectorX::Constant(8, 71400.0));
+  EXPECT_EQ(sc.pid_plus->kd, VectorX::Constant(8, 71400.0));
+  EXPECT_EQ(sc.smc->ce, Vector6::Constant(2.0e-3));
+  EXPECT_EQ(sc.smc->cd, Vector6::Constant(36.0));
+  EXPECT_EQ(sc.smc->q, Vector6::Constant(40.0));
+  EXPECT_EQ(sc.smc->k, Vector6::Constant(0.2));
+  EXPECT_DOUBLE_EQ(sc.smc->boundary_translation, 6.0e-4);
+  EXPECT_DOUBLE_EQ(sc.smc->boundary_rotation, 0.5);
+  EXPECT_EQ(sc.mpc->horizon, 20);
+  EXPECT_EQ(sc.mpc->weight_pose, Vector6::Constant(6.0e9));
+  EXPECT_EQ(sc.mpc->weight_velocity, Vector6::Constant(1.0e-2));
+  EXPECT_DOUBLE_EQ(sc.mpc->weight_tension, 2.0e-5);
+  EXPECT_DOUBLE_EQ(sc.mpc->max_tension_rate, 8.0e5);
+  EXPECT_EQ(sc.tension.wrench_weights, Vector6::Ones());
+  EXPECT_EQ(sc.controller_names(), (std::vector<std::string>{"pid_plus", "smc", "mpc"}));
+}
+
+TEST_F(ScenarioFileTest, RobotPathIsRelativeToTheScenarioFolder) {
+  const Scenario sc = load_scenario(write(kBase));
+  EXPECT_EQ(fs::path(sc.robot_path), (root_ / "robots" / "robot.yaml").lexically_normal());
+  // Also when the scenario is named by a relative path from another working directory.
+  struct RestoreCwd {
+    fs::path saved = fs::current_path();
+    ~RestoreCwd() { fs::current_path(saved); }
+  } restore;
+  fs::current_path(root_);
+  const Scenario rel = load_scenario("scenarios/s.yaml");
+  EXPECT_EQ(rel.robot->num_cables(), 8);
+  EXPECT_EQ(fs::path(rel.robot_path), fs::path("robots/robot.yaml"));
+}
+
+TEST_F(ScenarioFileTest, ListsGiveTheDiagonal) {
+  std::string text = edited("    kp: 71400", "    kp: [1, 2, 3, 4, 5, 6, 7, 8]");
+  text.replace(text.find("    ce: 2.0e-3"), 14, "    ce: [1, 2, 3, 4, 5, 6]");
+  text.replace(text.find("    weight_pose: 6.0e9"), 22, "    weight_pose: [6, 6, 6, 1, 1, 1]");
+  const Scenario sc = load_scenario(write(text));
+  VectorX kp(8);
+  kp << 1, 2, 3, 4, 5, 6, 7, 8;
+  EXPECT_EQ(sc.pid_plus->kp, kp);
+  Vector6 ce, wp;
+  ce << 1, 2, 3, 4, 5, 6;
+  wp << 6, 6, 6, 1, 1, 1;
+  EXPECT_EQ(sc.smc->ce, ce);
+  EXPECT_EQ(sc.mpc->weight_pose, wp);
+}
+
+TEST_F(ScenarioFileTest, OptionalSectionsMayBeAbsent) {
+  std::string text = kBase;
+  text = text.substr(0, text.find("disturbances:"));  // drop disturbances, controllers, tension
+  const Scenario sc = load_scenario(write(text));
+  EXPECT_TRUE(sc.simulation.disturbances.empty());
+  EXPECT_TRUE(sc.controller_names().empty());
+  EXPECT_EQ(sc.tension.wrench_weights, Vector6::Ones());
+
+  // Only some controllers: the names follow the fixed order, and angular limits may be given.
+  text +=
+      "controllers:\n  mpc: {horizon: 5, weight_pose: 1, weight_velocity: 0, "
+      "weight_tension: 1, max_tension_rate: 1}\n  smc: {ce: 1, cd: 1, q: 1, k: 1, "
+      "boundary_translation: 1, boundary_rotation: 1}\n";
+  text.replace(text.find("  hold: 1.0"), 11,
+               "  hold: 0\n  max_angular_velocity: 0.2\n  max_angular_acceleration: 0.4\n"
+               "  max_angular_jerk: 2");
+  const Scenario some = load_scenario(write(text));
+  EXPECT_EQ(some.controller_names(), (std::vector<std::string>{"smc", "mpc"}));
+  EXPECT_EQ(some.mpc->weight_velocity, Vector6::Zero());
+  EXPECT_DOUBLE_EQ(some.trajectory.rotation_limits.max_acceleration, 0.4);
+  EXPECT_DOUBLE_EQ(some.trajectory.hold, 0.0);
+}
+
+struct Malformed {
+  const char* from;
+  const char* to;
+  const char* field;  //!< InputError::field()
+  int line;           //!< expected line, or 0 to skip the check
+};
+
+TEST_F(ScenarioFileTest, MalformedFieldsAreNamed) {
+  const std::vector<Malformed> battery{
+      {"control_period: 0.001", "control_period: 0", "control_period", 2},
+      {"control_period: 0.001", "control_period: -1e-3", "control_period", 2},
+      {"control_period: 0.001", "control_period: fast", "control_period", 2},
+      {"  max_jerk: 1.0", "  max_jerk: 0", "trajectory.max_jerk", 8},
+      {"  max_velocity: 0.3", "  max_velocity: \"0.3\"", "trajectory.max_velocity", 6},
+      {"  max_acceleration: 0.3", "  max_acceleration: -0.3", "trajectory.max_acceleration", 7},
+      {"  start: [2.0, -1.0, 4.0, 0, 0, 0]", "  start: [2.0, -1.0, 4.0, 0, 0]", "trajectory.start",
+       4},
+      {"  goal: [2.0, 0.0, 4.5, 0, 0, 0]", "  goal: [2.0, .nan, 4.5, 0, 0, 0]",
+       "trajectory.goal[1]", 5},
+      {"  hold: 1.0", "  hold: -1", "trajectory.hold", 9},
+      {"  hold: 1.0", "  hold: 1.0\n  speed: 2", "trajectory.speed", 10},
+      {"  hold: 1.0", "  hold: 1.0\n  max_angular_velocity: 1",
+       "trajectory.max_angular_acceleration", 4},
+      {"  max_jerk: 1.0\n", "", "trajectory.max_jerk", 4},
+      {"    wrench: [55, 55, 550, 0, 0, 0]", "    wrench: [55, 55, 550, 0, 0]",
+       "disturbances[0].wrench", 13},
+      {"    wrench: [55, 55, 550, 0, 0, 0]", "    wrench: [55, 55, 550, 0, 0, inf]",
+       "disturbances[0].wrench[5]", 13},
+      {"    duration: 0.1", "    duration: 0", "disturbances[0].duration", 12},
+      {"  - start: 2.0", "  - start: -0.5", "disturbances[0].start", 11},
+      {"    duration: 0.1", "    duration: 0.1\n    magnitude: 3", "disturbances[0].magnitude", 13},
+      {"disturbances:\n  - start: 2.0\n    duration: 0.1\n    wrench: [55, 55, 550, 0, 0, 0]\n",
+       "disturbances: 3\n", "disturbances", 10},
+      {"    kp: 71400", "    kp: [1, 2, 3]", "controllers.pid_plus.kp", 16},
+      {"    kd: 71400", "    kd: -1", "controllers.pid_plus.kd", 18},
+      {"    ki: 71400\n", "", "controllers.pid_plus.ki", 16},
+      {"    ce: 2.0e-3", "    ce: [1, 2, 3, 4, 5]", "controllers.smc.ce", 20},
+      {"    ce: 2.0e-3", "    ce: [1, 2, 3, 4, 5, -6]", "controllers.smc.ce[5]", 20},
+      {"    q: 40", "    q: {a: 1}", "controllers.smc.q", 22},
+      {"    boundary_rotation: 0.5", "    boundary_rotation: 0",
+       "controllers.smc.boundary_rotation", 25},
+      {"    horizon: 20", "    horizon: 2.5", "controllers.mpc.horizon", 27},
+      {"    horizon: 20", "    horizon: 0", "controllers.mpc.horizon", 27},
+      {"    weight_pose: 6.0e9", "    weight_pose: 0", "controllers.mpc.weight_pose", 28},
+      {"    weight_velocity: 1.0e-2", "    weight_velocity: -1", "controllers.mpc.weight_velocity",
+       29},
+      {"    weight_tension: 2.0e-5\n", "", "controllers.mpc.weight_tension", 27},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 0", "controllers.mpc.max_tension_rate",
+       31},
+      {"  mpc:", "  lqr:", "controllers.lqr", 26},
+      {"  wrench_weights: [1, 1, 1, 1, 1, 1]", "  wrench_weights: [1, 1, 1, 1, 1, 0]",
+       "tension_distribution.wrench_weights[5]", 33},
+      {"  wrench_weights: [1, 1, 1, 1, 1, 1]", "  wrench_weights: [1, 1, 1]",
+       "tension_distribution.wrench_weights", 33},
+      {"control_period: 0.001", "control_period: 0.001\ncontroler: 1", "controler", 3},
+      {"robot: ../robots/robot.yaml", "robot: ../robots/nowhere.yaml", "robot", 1},
+      {"robot: ../robots/robot.yaml", "robot: ../robots", "robot", 1},
+      {"robot: ../robots/robot.yaml\n", "", "robot", 1},
+      {"trajectory:\n  start: [2.0, -1.0, 4.0, 0, 0, 0]\n  goal: [2.0, 0.0, 4.5, 0, 0, 0]\n"
+       "  max_velocity: 0.3\n  max_acceleration: 0.3\n  max_jerk: 1.0\n  hold: 1.0\n",
+       "trajectory: [1, 2]\n", "trajectory", 3},
+      {"  max_jerk: 1.0", "  max_jerk: [1.0", "YAML syntax", 0},
+  };
+  for (const Malformed& m : battery) {
+    SCOPED_TRACE(std::string("'") + m.from + "' -> '" + m.to + "'");
+    const std::string path = write(edited(m.from, m.to));
+    try {
+      load_scenario(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), m.field) << e.what();
+      EXPECT_EQ(e.file(), path);
+      if (m.line > 0) {
+        EXPECT_EQ(e.line(), m.line) << e.what();
+      }
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos);
+      EXPECT_EQ(what.rfind(path, 0), 0u) << what;  // starts with FILE
+      EXPECT_NE(what.find(std::string(m.field) + ": "), std::string::npos) << what;
+      if (std::string(m.field) != "YAML syntax") {
+        EXPECT_NE(what.find("got "), std::string::npos) << what;
+        EXPECT_NE(what.find("expected "), std::string::npos) << what;
+      }
+    }
+  }
+}
+
+TEST_F(ScenarioFileTest, ErrorsInsideTheRobotFileNameTheRobotFile) {
+  const fs::path robot = root_ / "robots" / "robot.yaml";
+  std::string text;
+  {
+    std::ifstream in(robot);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  text.replace(text.find("mass: 1000.0"), 12, "mass: -1");
+  std::ofstream(robot) << text;
+  try {
+    load_scenario(write(kBase));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "platform.mass") << e.what();
+    EXPECT_TRUE(fs::equivalent(e.file(), robot)) << e.what();
+  }
+}
+
+TEST_F(ScenarioFileTest, MissingOrEmptyScenarioFile) {
+  const std::string missing = (root_ / "scenarios" / "none.yaml").string();
+  try {
+    load_scenario(missing);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), missing);
+  }
+  EXPECT_THROW(load_scenario(write("")), InputError);
+  EXPECT_THROW(load_scenario(write("- 1\n- 2\n")), InputError);
+}
+
+}  // namespace
+}  // namespace cdpr::io
