@@ -51,6 +51,7 @@ class TensionDistributor {
   qp::DenseSolver exact_solver_, fallback_solver_;
   qp::Problem exact_, fallback_;
   qp::Result exact_result_, fallback_result_;
+  Matrix6X weighted_wrench_matrix_;  //!< P·W, preallocated for the fallback
 };
 
 }  // namespace cdpr::tension
