@@ -29,10 +29,10 @@ struct KktCertificate {
   double primal_residual = 0.0;
   double dual_residual = 0.0;
   double complementarity = 0.0;
-  double scale_primal = 1.0;  //!< max(1, ‖x‖∞, ‖bounds used‖∞)
-  double scale_dual = 1.0;    //!< max(1, ‖H x‖∞, ‖g‖∞, ‖Aᵀy‖∞)
+  double scale_primal = 1.0;  //!< max(1, ‖x‖∞, ‖finite bounds‖∞, ‖A x‖∞, ‖Aeq x‖∞)
+  double scale_dual = 1.0;  //!< max(1, ‖H x‖∞, ‖g‖∞, ‖y_bounds‖∞, ‖Aᵀy_rows‖∞, ‖Aeqᵀy_eq‖∞)
 
-  //! max of the four, each divided by its scale.
+  //! max of the four, each divided by its scale (complementarity by scale_primal·scale_dual).
   double max_relative() const;
 };
 
