@@ -5,16 +5,72 @@
 #include <memory>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/qp/problem.hpp"
 
 namespace cdpr::control {
 
 struct MpcSettings {
-  int horizon = 20;                                  //!< N
-  Vector6 weight_pose = Vector6::Constant(6.0e9);    //!< diagonal of K_Y on pose errors
+  int horizon = 20;                                   //!< N
+  Vector6 weight_pose = Vector6::Constant(6.0e9);     //!< diagonal of K_Y on pose errors
   Vector6 weight_velocity = Vector6::Constant(1e-2);  //!< diagonal of K_Y on velocity errors
-  double weight_tension = 2.0e-5;                    //!< K_U = weight_tension · I
-  double max_tension_rate = 8.0e5;                   //!< |τ̇_i| ≤ this, N/s
+  double weight_tension = 2.0e-5;                     //!< K_U = weight_tension · I
+  double max_tension_rate = 8.0e5;                    //!< |τ̇_i| ≤ this, N/s
   qp::Settings qp;
+};
+
+//! Where the applied tension of a step came from (docs/mpc.md, "When the QP fails").
+enum class MpcTensionSource {
+  qp_solution,        //!< first block of the solved QP
+  previous_plan,      //!< QP not solved: the next tension of the last solved plan
+  projected_iterate,  //!< QP not solved, no plan left: the solver's iterate, projected
+};
+
+std::string_view to_string(MpcTensionSource source);
+
+//! Wall time of the last step, µs: building the QP (model, prediction, H, g) and solving it.
+struct MpcStepTiming {
+  double build_us = 0.0;
+  double solve_us = 0.0;
+};
+
+class MpcController final : public Controller {
+ public:
+  MpcController(std::shared_ptr<const model::RobotModel> model, MpcSettings settings,
+                double control_period);
+  ~MpcController() override;
+  std::string_view name() const override { return "mpc"; }
+  void reset(double t0, const PlatformState& state,
+             const trajectory::Trajectory& reference) override;
+  void step(double t, const PlatformState& state, const trajectory::Trajectory& reference,
+            VectorX& tensions, ControlDiagnostics& diagnostics) override;
+
+  //! The tensions the first rate row is measured against (N, size m). reset() sets them to the
+  //! static min-norm distribution at the initial pose; call this after reset() to hand over from
+  //! another controller without a jump. Throws cdpr::ArgumentError on a wrong size or non-finite
+  //! values. Values outside the limits are accepted (the QP is then infeasible if they are more
+  //! than one rate step away; the fallback still applies admissible tensions).
+  void set_previous_tensions(const VectorX& tensions);
+  //! The tensions the next step's first rate row is measured against (N).
+  const VectorX& previous_tensions() const;
+
+  //! The canonical QP of the last step, in SI units (variables τ in N, stacked over the horizon):
+  //! minimise ½UᵀHU + gᵀU s.t. lb ≤ U ≤ ub (tension limits), lA ≤ A·U ≤ uA (rate rows).
+  const qp::Problem& last_problem() const;
+  const qp::Result& last_result() const;
+  //! The tensions applied at the last step (N).
+  const VectorX& last_tensions() const;
+  MpcTensionSource last_source() const;
+  const MpcStepTiming& last_timing() const;
+  //! J of eq. (15) for a plan U (N·m tensions, N) at the last step's state and reference:
+  //! ½UᵀHU + gᵀU + rᵀK_Y·r with r = D·y + F − w. Allocates (diagnostics, not per step).
+  double cost(const VectorX& plan) const;
+  //! cost() of the last QP answer (meaningful when it solved).
+  double last_cost() const;
+  const MpcSettings& settings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace cdpr::control

@@ -1,0 +1,291 @@
+#include "cdpr/control/mpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "cdpr/control/mpc_prediction.hpp"
+#include "cdpr/core/error.hpp"
+#include "cdpr/core/rotation.hpp"
+#include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+
+namespace cdpr::control {
+
+std::string_view to_string(MpcTensionSource source) {
+  switch (source) {
+    case MpcTensionSource::qp_solution:
+      return "qp_solution";
+    case MpcTensionSource::previous_plan:
+      return "previous_plan";
+    case MpcTensionSource::projected_iterate:
+      return "projected_iterate";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void validate(const MpcSettings& s, double control_period) {
+  const auto fail = [](const std::string& what) { throw ArgumentError("MpcSettings: " + what); };
+  if (s.horizon < 1) fail("horizon must be >= 1, got " + std::to_string(s.horizon));
+  if (!s.weight_pose.allFinite() || (s.weight_pose.array() < 0.0).any())
+    fail("weight_pose must be finite and >= 0");
+  if (!s.weight_velocity.allFinite() || (s.weight_velocity.array() < 0.0).any())
+    fail("weight_velocity must be finite and >= 0");
+  // K_U > 0 keeps H positive definite: EᵀK_Y·E is singular along the internal-force directions
+  // (W·τ = 0) for m > 6.
+  if (!(s.weight_tension > 0.0) || !std::isfinite(s.weight_tension))
+    fail("weight_tension must be finite and > 0, got " + format_number(s.weight_tension));
+  if (!(s.max_tension_rate > 0.0) || !std::isfinite(s.max_tension_rate))
+    fail("max_tension_rate must be finite and > 0 N/s, got " + format_number(s.max_tension_rate));
+  if (!(control_period > 0.0) || !std::isfinite(control_period))
+    fail("control period must be finite and > 0 s, got " + format_number(control_period));
+}
+
+double microseconds(std::chrono::steady_clock::time_point a,
+                    std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+}  // namespace
+
+struct MpcController::Impl {
+  Impl(std::shared_ptr<const model::RobotModel> robot, MpcSettings s, double period)
+      : model(std::move(robot)),
+        settings(std::move(s)),
+        dt(period),
+        m(model->num_cables()),
+        horizon(settings.horizon),
+        n(m * horizon),
+        rate_step(settings.max_tension_rate * period),
+        discretizer(*model, period, EulerPropagation::rate_map),
+        discrete(discretizer.make_model()),
+        prediction(m, horizon),
+        solver(n, n, 0, settings.qp),
+        distributor(*model) {
+    stage_weights << settings.weight_pose, settings.weight_velocity;
+    problem = qp::Problem::zeros(n, n, 0);
+    for (int k = 0; k < horizon; ++k) {
+      problem.lb.segment(k * m, m) = model->tension_min();
+      problem.ub.segment(k * m, m) = model->tension_max();
+    }
+    // Rate rows, constant: block k is τ_k − τ_{k−1} (k ≥ 1) and τ_0 alone for k = 0, whose
+    // bounds carry the previously applied tension.
+    problem.A.setZero();
+    for (int i = 0; i < n; ++i) {
+      problem.A(i, i) = 1.0;
+      if (i >= m) problem.A(i, i - m) = -1.0;
+    }
+    problem.lA.setConstant(-rate_step);
+    problem.uA.setConstant(rate_step);
+    free.setZero(12 * horizon);
+    residual.setZero(12 * horizon);
+    plan.setZero(n);
+    previous.setZero(m);
+    applied.setZero(m);
+    guess.bounds.setZero(n);
+    guess.rows.setZero(n);
+    result.x.setZero(n);
+  }
+
+  void set_previous(const VectorX& tau) { previous = tau; }
+
+  //! Model, prediction, reference and the QP terms at this state.
+  void build(double t, const PlatformState& state, const trajectory::Trajectory& reference) {
+    problem.lA.head(m) = previous.array() - rate_step;
+    problem.uA.head(m) = previous.array() + rate_step;
+    discretizer.discretize(state, discrete);
+    prediction.update(discrete);
+    const MpcState y0 = mpc_state(state);
+    prediction.free_response(y0, free);
+    const Vector3 rpy_now = state.pose_vector.tail<3>();
+    for (int i = 0; i < horizon; ++i) {
+      const trajectory::TrajectorySample ref = reference.sample(t + (i + 1) * dt);
+      MpcState w;
+      w.head<3>() = ref.pose.head<3>();
+      // Euler reference unwrapped next to the current angles, so a yaw near ±π does not show
+      // up as a 2π error.
+      for (int a = 0; a < 3; ++a) w(3 + a) = rpy_now(a) + wrap_angle(ref.pose(3 + a) - rpy_now(a));
+      w.tail<6>() = ref.velocity;
+      residual.segment<12>(12 * i) = free.segment<12>(12 * i) - w;
+    }
+    prediction.hessian(stage_weights, settings.weight_tension, problem.H);
+    prediction.gradient(stage_weights, residual, problem.g);
+    cost_constant = 0.0;
+    for (int i = 0; i < horizon; ++i) {
+      const auto r = residual.segment<12>(12 * i);
+      cost_constant += r.dot(stage_weights.cwiseProduct(r));
+    }
+  }
+
+  //! Clips τ into the rate window around the previous tension intersected with the limits; when
+  //! they do not meet (previous tension outside the limits) the limits win. NaN → previous.
+  //! Returns the largest change, N.
+  double make_admissible(VectorX& tau) const {
+    double change = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double low = model->tension_min()[i], high = model->tension_max()[i];
+      double lo = std::max(low, previous[i] - rate_step);
+      double hi = std::min(high, previous[i] + rate_step);
+      if (lo > hi) lo = hi = std::clamp(previous[i], low, high);
+      double value = tau[i];
+      if (!std::isfinite(value)) value = std::clamp(previous[i], lo, hi);
+      const double clipped = std::clamp(value, lo, hi);
+      change = std::isfinite(tau[i]) ? std::max(change, std::abs(clipped - tau[i])) : HUGE_VAL;
+      tau[i] = clipped;
+    }
+    return change;
+  }
+
+  //! Warm start for the next step: the active set shifted by one stage, the last stage repeated.
+  void shift_guess(const qp::ActiveSet& last) {
+    for (int k = 0; k + 1 < horizon; ++k) {
+      guess.bounds.segment(k * m, m) = last.bounds.segment((k + 1) * m, m);
+      guess.rows.segment(k * m, m) = last.rows.segment((k + 1) * m, m);
+    }
+    guess.bounds.tail(m) = last.bounds.tail(m);
+    guess.rows.tail(m) = last.rows.tail(m);
+  }
+
+  std::shared_ptr<const model::RobotModel> model;
+  MpcSettings settings;
+  double dt;
+  int m, horizon, n;
+  double rate_step;  //!< max |τ_k − τ_{k−1}| per period, N
+  MpcState stage_weights;
+  Discretizer discretizer;
+  DiscreteModel discrete;
+  CondensedPrediction prediction;
+  qp::DenseSolver solver;
+  tension::TensionDistributor distributor;
+  qp::Problem problem;
+  qp::Result result;
+  qp::ActiveSet guess;
+  bool have_guess = false;
+  VectorX free, residual;
+  double cost_constant = 0.0;
+  VectorX plan;        //!< last solved U
+  int plan_next = -1;  //!< stage of `plan` to apply at the next step; -1: no plan
+  VectorX previous;    //!< tension applied at the last step (or the start-up one)
+  VectorX applied;     //!< tension applied at this step
+  MpcTensionSource source = MpcTensionSource::qp_solution;
+  MpcStepTiming timing;
+};
+
+MpcController::MpcController(std::shared_ptr<const model::RobotModel> model, MpcSettings settings,
+                             double control_period) {
+  if (!model) throw ArgumentError("MpcController: null robot model");
+  validate(settings, control_period);
+  impl_ = std::make_unique<Impl>(std::move(model), std::move(settings), control_period);
+}
+
+MpcController::~MpcController() = default;
+
+void MpcController::reset(double /*t0*/, const PlatformState& state,
+                          const trajectory::Trajectory& /*reference*/) {
+  Impl& s = *impl_;
+  // Start-up tension: the static min-norm distribution that holds the platform at the initial
+  // pose (W·τ = −g); the first rate row is measured against it.
+  const model::CableState cables = model::cable_state(*s.model, state.pose);
+  model::DynamicsTerms terms;
+  model::compute_mass_and_gravity(*s.model, state.pose, terms);
+  VectorX tau(s.m);
+  s.distributor.solve(cables.wrench_matrix, -terms.gravity_wrench, tau);
+  s.set_previous(tau);
+  s.applied = tau;
+  s.plan_next = -1;
+  s.have_guess = false;
+  s.guess.bounds.setZero();
+  s.guess.rows.setZero();
+  s.result = qp::Result{};
+  s.result.x.setZero(s.n);
+  s.timing = {};
+}
+
+void MpcController::set_previous_tensions(const VectorX& tensions) {
+  Impl& s = *impl_;
+  if (tensions.size() != s.m || !tensions.allFinite())
+    throw ArgumentError("MpcController::set_previous_tensions: need " + std::to_string(s.m) +
+                        " finite tensions, got " + std::to_string(tensions.size()));
+  s.set_previous(tensions);
+}
+
+void MpcController::step(double t, const PlatformState& state,
+                         const trajectory::Trajectory& reference, VectorX& tensions,
+                         ControlDiagnostics& diagnostics) {
+  Impl& s = *impl_;
+  using clock = std::chrono::steady_clock;
+  const auto t_start = clock::now();
+  s.build(t, state, reference);
+  const auto t_built = clock::now();
+  if (s.have_guess)
+    s.solver.solve(s.problem, s.guess, s.result);
+  else
+    s.solver.solve(s.problem, s.result);
+  const auto t_solved = clock::now();
+  s.timing.build_us = microseconds(t_start, t_built);
+  s.timing.solve_us = microseconds(t_built, t_solved);
+
+  const bool solved = s.result.status == qp::Status::solved && s.result.x.allFinite();
+  if (solved) {
+    s.source = MpcTensionSource::qp_solution;
+    s.applied = s.result.x.head(s.m);
+    s.plan = s.result.x;
+    s.plan_next = 1;
+    s.shift_guess(s.solver.active_set());
+    s.have_guess = true;
+  } else {
+    if (s.plan_next >= 1 && s.plan_next < s.horizon) {
+      // The last solved plan was admissible along its own chain of tensions; its next stage is
+      // the best informed answer left.
+      s.source = MpcTensionSource::previous_plan;
+      s.applied = s.plan.segment(s.plan_next * s.m, s.m);
+      ++s.plan_next;
+    } else {
+      s.source = MpcTensionSource::projected_iterate;
+      s.plan_next = -1;
+      if (s.result.x.size() == s.n)
+        s.applied = s.result.x.head(s.m);
+      else
+        s.applied = s.previous;
+    }
+    s.have_guess = false;  // the failed active set is no guide: cold start next time
+  }
+  // A solved QP meets its bounds to the solver's relative tolerance; only a larger change counts
+  // as the safety net acting.
+  const double change = s.make_admissible(s.applied);
+  const bool clipped = change > 1e-6 * std::max(1.0, s.model->tension_max().maxCoeff());
+
+  tensions = s.applied;
+  diagnostics = ControlDiagnostics{};
+  diagnostics.qp_status = s.result.status;
+  diagnostics.qp_iterations = s.result.iterations;
+  diagnostics.kkt_residual = s.result.kkt.max_relative();
+  diagnostics.clipped = clipped || !solved;
+  s.set_previous(s.applied);
+}
+
+const qp::Problem& MpcController::last_problem() const { return impl_->problem; }
+const qp::Result& MpcController::last_result() const { return impl_->result; }
+const VectorX& MpcController::last_tensions() const { return impl_->applied; }
+MpcTensionSource MpcController::last_source() const { return impl_->source; }
+const MpcStepTiming& MpcController::last_timing() const { return impl_->timing; }
+double MpcController::cost(const VectorX& plan) const {
+  const Impl& s = *impl_;
+  if (plan.size() != s.n)
+    throw ArgumentError("MpcController::cost: need " + std::to_string(s.n) + " tensions, got " +
+                        std::to_string(plan.size()));
+  return 0.5 * plan.dot(s.problem.H * plan) + s.problem.g.dot(plan) + s.cost_constant;
+}
+
+double MpcController::last_cost() const {
+  const Impl& s = *impl_;
+  return s.result.x.size() == s.n ? cost(s.result.x) : 0.0;
+}
+
+const VectorX& MpcController::previous_tensions() const { return impl_->previous; }
+const MpcSettings& MpcController::settings() const { return impl_->settings; }
+
+}  // namespace cdpr::control

@@ -1,0 +1,176 @@
+#include "cdpr/control/mpc_prediction.hpp"
+
+#include <Eigen/Cholesky>
+#include <string>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/core/rotation.hpp"
+
+namespace cdpr::control {
+
+MpcState mpc_state(const PlatformState& state) {
+  MpcState y;
+  y << state.pose_vector, state.twist;
+  return y;
+}
+
+Discretizer::Discretizer(const model::RobotModel& model, double time_step,
+                         EulerPropagation propagation)
+    : model_(&model),
+      time_step_(time_step),
+      propagation_(propagation),
+      cables_(model::make_cable_state(model)) {
+  if (!(time_step > 0.0))
+    throw ArgumentError("Discretizer: time step must be > 0 s, got " + format_number(time_step));
+}
+
+DiscreteModel Discretizer::make_model() const {
+  DiscreteModel m;
+  m.B = MpcInputMatrix::Zero(kMpcStateSize, model_->num_cables());
+  return m;
+}
+
+void Discretizer::discretize(const PlatformState& state, DiscreteModel& out) {
+  model::compute_cable_state(*model_, state.pose, cables_);
+  model::compute_dynamics(*model_, state.pose, state.twist, dynamics_);
+  const double dt = time_step_;
+  // M is symmetric positive definite (mass and inertia about the reference point): LDLᵀ on the
+  // fixed-size 6×6 allocates nothing.
+  const Eigen::LDLT<Matrix6> mass(dynamics_.mass_matrix);
+
+  out.A.setIdentity();
+  Matrix3 euler_rate = Matrix3::Identity();
+  out.euler_singular = false;
+  if (propagation_ == EulerPropagation::rate_map) {
+    const RpyRateMap map = rpy_rates_from_angular_velocity(state.pose_vector.tail<3>());
+    if (map.singular)
+      out.euler_singular = true;  // no T⁻¹ at gimbal lock: keep the paper's identity
+    else
+      euler_rate = map.matrix;
+  }
+  out.A.block<3, 3>(0, 6) = dt * Matrix3::Identity();
+  out.A.block<3, 3>(3, 9) = dt * euler_rate;
+  out.A.block<6, 6>(6, 6) -= dt * mass.solve(dynamics_.coriolis_matrix);
+
+  out.B.topRows<6>().setZero();
+  out.B.bottomRows<6>() = mass.solve(cables_.wrench_matrix);  // solved in place, no temporary
+  out.B.bottomRows<6>() *= dt;
+  out.v.head<6>().setZero();
+  out.v.tail<6>() = dt * mass.solve(dynamics_.gravity_wrench);
+}
+
+CondensedPrediction::CondensedPrediction(int num_inputs, int horizon)
+    : num_inputs_(num_inputs), horizon_(horizon) {
+  if (num_inputs < 1 || horizon < 1)
+    throw ArgumentError("CondensedPrediction: need num_inputs >= 1 and horizon >= 1, got " +
+                        std::to_string(num_inputs) + " and " + std::to_string(horizon));
+  model_.B = MpcInputMatrix::Zero(kMpcStateSize, num_inputs);
+  markov_.assign(static_cast<std::size_t>(horizon),
+                 MpcInputMatrix::Zero(kMpcStateSize, num_inputs));
+  weighted_ = markov_;
+  block_sum_ = MatrixX::Zero(num_inputs, num_inputs);
+}
+
+void CondensedPrediction::update(const DiscreteModel& model) {
+  if (model.B.cols() != num_inputs_)
+    throw ArgumentError("CondensedPrediction::update: B has " + std::to_string(model.B.cols()) +
+                        " columns, expected " + std::to_string(num_inputs_));
+  model_.A = model.A;
+  model_.B = model.B;
+  model_.v = model.v;
+  model_.euler_singular = model.euler_singular;
+  markov_[0] = model.B;
+  for (std::size_t k = 1; k < markov_.size(); ++k) markov_[k].noalias() = model_.A * markov_[k - 1];
+}
+
+void CondensedPrediction::free_response(const MpcState& y0, VectorX& out) const {
+  MpcState y = y0;
+  for (int i = 0; i < horizon_; ++i) {
+    y = model_.A * y + model_.v;
+    out.segment<kMpcStateSize>(i * kMpcStateSize) = y;
+  }
+}
+
+void CondensedPrediction::forced_response(const VectorX& inputs, VectorX& out) const {
+  MpcState z = MpcState::Zero();
+  for (int i = 0; i < horizon_; ++i) {
+    z = model_.A * z;
+    z.noalias() += model_.B * inputs.segment(i * num_inputs_, num_inputs_);
+    out.segment<kMpcStateSize>(i * kMpcStateSize) = z;
+  }
+}
+
+void CondensedPrediction::hessian(const MpcState& stage_weights, double input_weight,
+                                  MatrixX& hessian) {
+  const int m = num_inputs_, n = horizon_;
+  for (int k = 0; k < n; ++k)
+    weighted_[static_cast<std::size_t>(k)].noalias() =
+        stage_weights.asDiagonal() * markov_[static_cast<std::size_t>(k)];
+  // Block (j, l), j ≤ l, of EᵀK_Y·E is Σ_{i=l}^{N−1} P_{i−j}ᵀ·K·P_{i−l}. With d = l − j and
+  // s = i − l it is S(d, N−1−l), S(d, L) = Σ_{s=0}^{L} P_{s+d}ᵀ·K·P_s: for each diagonal d a
+  // running sum over s gives every block of that diagonal, O(N²) m×12×m products in all.
+  for (int d = 0; d < n; ++d) {
+    block_sum_.setZero();
+    for (int s = 0; s + d < n; ++s) {
+      block_sum_.noalias() += markov_[static_cast<std::size_t>(s + d)].transpose() *
+                              weighted_[static_cast<std::size_t>(s)];
+      const int l = n - 1 - s, j = l - d;
+      hessian.block(j * m, l * m, m, m) = 2.0 * block_sum_;
+      if (d > 0) {
+        hessian.block(l * m, j * m, m, m) = 2.0 * block_sum_.transpose();
+      } else {
+        // Diagonal blocks: PᵀKP rounds differently above and below; mirror the upper triangle
+        // so that H is exactly symmetric (the QP dump and the Cholesky see one matrix).
+        for (int a = 0; a < m; ++a)
+          for (int b = a + 1; b < m; ++b)
+            hessian(j * m + b, j * m + a) = hessian(j * m + a, j * m + b);
+      }
+    }
+  }
+  hessian.diagonal().array() += 2.0 * input_weight;
+}
+
+void CondensedPrediction::gradient(const MpcState& stage_weights, const VectorX& residual,
+                                   VectorX& gradient) {
+  // g_j = 2·Σ_{i≥j} P_{i−j}ᵀ·K·r_i = 2·Bᵀ·q_j with q_j = K·r_j + Aᵀ·q_{j+1}, q_N = 0.
+  costate_.setZero();
+  for (int j = horizon_ - 1; j >= 0; --j) {
+    const MpcState weighted =
+        stage_weights.cwiseProduct(residual.segment<kMpcStateSize>(j * kMpcStateSize));
+    costate_ = weighted + model_.A.transpose() * costate_;
+    gradient.segment(j * num_inputs_, num_inputs_).noalias() =
+        2.0 * model_.B.transpose() * costate_;
+  }
+}
+
+MatrixX CondensedPrediction::prediction_matrix_D() const {
+  MatrixX D(num_outputs(), kMpcStateSize);
+  MpcStateMatrix power = model_.A;
+  for (int i = 0; i < horizon_; ++i) {
+    D.middleRows(i * kMpcStateSize, kMpcStateSize) = power;
+    power = model_.A * power;
+  }
+  return D;
+}
+
+MatrixX CondensedPrediction::prediction_matrix_E() const {
+  MatrixX E = MatrixX::Zero(num_outputs(), num_variables());
+  for (int i = 0; i < horizon_; ++i)
+    for (int j = 0; j <= i; ++j)
+      E.block(i * kMpcStateSize, j * num_inputs_, kMpcStateSize, num_inputs_) =
+          markov_[static_cast<std::size_t>(i - j)];
+  return E;
+}
+
+VectorX CondensedPrediction::prediction_vector_F() const {
+  VectorX F(num_outputs());
+  MpcState sum = MpcState::Zero(), power_v = model_.v;
+  for (int i = 0; i < horizon_; ++i) {
+    sum += power_v;  // Σ_{k=0..i} A^k·v
+    F.segment<kMpcStateSize>(i * kMpcStateSize) = sum;
+    power_v = model_.A * power_v;
+  }
+  return F;
+}
+
+}  // namespace cdpr::control

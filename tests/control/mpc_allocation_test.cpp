@@ -1,0 +1,113 @@
+// MpcController::step allocates nothing after reset(): a counting malloc (glibc lets a program
+// interpose malloc; Eigen and operator new both end in it) sees every heap allocation.
+// NOTE: this interposes malloc for the whole cdpr_control_tests program; only one test file of
+// the program may do so.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "cdpr/control/mpc.hpp"
+#include "cdpr/control/mpc_prediction.hpp"
+#include "cdpr/qp/dense_solver.hpp"
+#include "control/mpc_test_support.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+extern "C" void* __libc_malloc(std::size_t size) noexcept;
+extern "C" void* malloc(std::size_t size) noexcept {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+
+namespace cdpr::control {
+namespace {
+
+template <class F>
+long allocations_in(F&& body) {
+  allocations = 0;
+  counting = true;
+  body();
+  counting = false;
+  return allocations.load();
+}
+
+TEST(MpcAllocation, CountingSeesEigenAllocations) {
+  EXPECT_GE(allocations_in([] {
+              volatile double sink = 0.0;
+              VectorX v = VectorX::Constant(1000, 1.0);
+              sink = v.sum();  // keeps the allocation
+              (void)sink;
+            }),
+            1);
+}
+
+TEST(MpcAllocation, StepAllocatesNothingAfterReset) {
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  MpcController mpc(robot, MpcSettings{}, 1e-3);
+  test::RigidState plant;
+  plant.position = ref.sample(0.0).pose.head<3>();
+  plant.position.z() -= 0.01;  // off the reference: constraints become active on the way
+  mpc.reset(0.0, test::to_platform_state(plant), ref);
+  VectorX tau(8);
+  ControlDiagnostics diag;
+  long total = 0;
+  for (int k = 0; k < 100; ++k) {
+    const PlatformState s = test::to_platform_state(plant);
+    total += allocations_in([&] { mpc.step(k * 1e-3, s, ref, tau, diag); });
+    test::rk4_step(*robot, plant, tau, Vector6::Zero(), 1e-3);
+  }
+  // qp::DenseSolver::solve() is part of step(); the test below tells the two apart.
+  EXPECT_EQ(total, 0);
+  // The failure paths too: infeasible rate rows (no plan, then with a plan).
+  VectorX far = VectorX::Constant(8, 20000.0);
+  mpc.set_previous_tensions(far);
+  const PlatformState s = test::to_platform_state(plant);
+  EXPECT_EQ(allocations_in([&] { mpc.step(0.1, s, ref, tau, diag); }), 0);
+  EXPECT_NE(diag.qp_status, qp::Status::solved);
+}
+
+TEST(MpcAllocation, BuildingTheQpAllocatesNothing) {
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  Discretizer discretizer(*robot, 1e-3);
+  DiscreteModel dm = discretizer.make_model();
+  CondensedPrediction prediction(8, 20);
+  const PlatformState s = test::state_at(ref.sample(1.0).pose, ref.sample(1.0).velocity);
+  MatrixX H(160, 160);
+  VectorX g(160), free(240), forced(240), U = VectorX::Constant(160, 1000.0);
+  const MpcState weights = MpcState::Ones();
+  EXPECT_EQ(allocations_in([&] { discretizer.discretize(s, dm); }), 0);
+  EXPECT_EQ(allocations_in([&] { prediction.update(dm); }), 0);
+  EXPECT_EQ(allocations_in([&] { prediction.free_response(mpc_state(s), free); }), 0);
+  EXPECT_EQ(allocations_in([&] { prediction.forced_response(U, forced); }), 0);
+  EXPECT_EQ(allocations_in([&] { prediction.hessian(weights, 1.0, H); }), 0);
+  EXPECT_EQ(allocations_in([&] { prediction.gradient(weights, free, g); }), 0);
+}
+
+TEST(MpcAllocation, TheQpSolveAllocatesNothing) {
+  // Isolates the solver inside step(): the MPC's own QP, solved again cold and warm.
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  MpcController mpc(robot, MpcSettings{}, 1e-3);
+  const PlatformState s = test::state_at(ref.sample(1.0).pose, ref.sample(1.0).velocity);
+  mpc.reset(1.0, s, ref);
+  VectorX tau(8);
+  ControlDiagnostics diag;
+  mpc.step(1.0, s, ref, tau, diag);
+  const qp::Problem problem = mpc.last_problem();
+  qp::DenseSolver solver(160, 160, 0);
+  qp::Result result;
+  solver.solve(problem, result);
+  const qp::ActiveSet guess = solver.active_set();
+  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "qp::DenseSolver::solve";
+  EXPECT_EQ(allocations_in([&] { solver.solve(problem, guess, result); }), 0)
+      << "qp::DenseSolver::solve (warm)";
+}
+
+}  // namespace
+}  // namespace cdpr::control
