@@ -25,7 +25,8 @@ class PidPlusController final : public Controller {
   PidPlusController(std::shared_ptr<const model::RobotModel> model, PidPlusGains gains,
                     double control_period, tension::TensionSettings tension_settings = {});
   std::string_view name() const override { return "pid_plus"; }
-  void reset(double t0, const PlatformState& state, const trajectory::Trajectory& reference) override;
+  void reset(double t0, const PlatformState& state,
+             const trajectory::Trajectory& reference) override;
   void step(double t, const PlatformState& state, const trajectory::Trajectory& reference,
             VectorX& tensions, ControlDiagnostics& diagnostics) override;
 
@@ -40,6 +41,7 @@ class PidPlusController final : public Controller {
   model::CableState cables_, cables_ref_;
   model::DynamicsTerms dynamics_;
   VectorX error_, error_rate_, error_integral_, rates_, rates_ref_;
+  VectorX joint_force_;  //!< K_p e + K_i ∫e + K_d ė, N (per cable)
   Vector6 wrench_ = Vector6::Zero();
 };
 

@@ -1,0 +1,105 @@
+// Metrics of hand-made time series against values computed by hand (the arithmetic is in the
+// comments), and the time statistics' definitions.
+#include "cdpr/sim/record.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cdpr/core/error.hpp"
+
+namespace cdpr::sim {
+namespace {
+
+// Three samples, two cables, T = 0.5 s.
+Record hand_made_record() {
+  Record r;
+  r.num_cables = 2;
+  r.resize(3);
+  r.time = {0.0, 0.5, 1.0};
+  r.error_translation = {0.0, 3.0, 4.0};
+  r.error_rotation = {0.1, 0.0, 0.2};
+  r.tensions[0] = Eigen::Vector2d(100.0, 200.0);
+  r.tensions[1] = Eigen::Vector2d(150.0, 180.0);
+  r.tensions[2] = Eigen::Vector2d(120.0, 260.0);
+  r.length_rates[0] = Eigen::Vector2d(0.0, 0.0);
+  r.length_rates[1] = Eigen::Vector2d(0.1, -0.2);
+  r.length_rates[2] = Eigen::Vector2d(-0.5, 0.1);
+  r.control_time_us = {5.0, 1.0, 3.0};
+  return r;
+}
+
+TEST(Metrics, HandMadeSeries) {
+  const Metrics m = compute_metrics(hand_made_record(), 0.5);
+  EXPECT_DOUBLE_EQ(m.max_translation_error, 4.0);
+  EXPECT_DOUBLE_EQ(m.rms_translation_error, std::sqrt((0.0 + 9.0 + 16.0) / 3.0));
+  EXPECT_DOUBLE_EQ(m.max_rotation_error, 0.2);
+  EXPECT_DOUBLE_EQ(m.rms_rotation_error, std::sqrt((0.01 + 0.0 + 0.04) / 3.0));
+  EXPECT_DOUBLE_EQ(m.max_tension, 260.0);
+  EXPECT_DOUBLE_EQ(m.min_tension, 100.0);
+  // Rates (N/s): cable 1: |150−100|/0.5 = 100, |120−150|/0.5 = 60; cable 2: 40, 160.
+  EXPECT_DOUBLE_EQ(m.max_tension_rate, 160.0);
+  // RMS over k = 1, 2: cable 1 √((100² + 60²)/2) = √6800, cable 2 √((40² + 160²)/2) = √13600.
+  EXPECT_DOUBLE_EQ(m.max_rms_tension_rate, std::sqrt(13600.0));
+  // Power |l̇ᵀτ| (W): 0; |15 − 36| = 21; |−60 + 26| = 34; energy = (0 + 21 + 34)·0.5 = 27.5 J.
+  EXPECT_DOUBLE_EQ(m.energy, 27.5);
+  EXPECT_DOUBLE_EQ(m.control_time_us.median, 3.0);
+  EXPECT_DOUBLE_EQ(m.control_time_us.p99, 5.0);
+  EXPECT_DOUBLE_EQ(m.control_time_us.max, 5.0);
+}
+
+TEST(Metrics, SingleSampleHasNoRates) {
+  Record r = hand_made_record();
+  r.resize(1);
+  const Metrics m = compute_metrics(r, 0.5);
+  EXPECT_EQ(m.max_tension_rate, 0.0);
+  EXPECT_EQ(m.max_rms_tension_rate, 0.0);
+  EXPECT_EQ(m.max_tension, 200.0);
+  EXPECT_EQ(m.min_tension, 100.0);
+}
+
+TEST(Metrics, RejectsABadPeriodAndRaggedSeries) {
+  EXPECT_THROW(compute_metrics(hand_made_record(), 0.0), ArgumentError);
+  Record r = hand_made_record();
+  r.error_rotation.pop_back();
+  EXPECT_THROW(compute_metrics(r, 0.5), ArgumentError);
+  r = hand_made_record();
+  r.tensions[1] = Eigen::Vector3d(1.0, 2.0, 3.0);
+  EXPECT_THROW(compute_metrics(r, 0.5), ArgumentError);
+}
+
+TEST(TimeStatistics, MedianAndNearestRankPercentile) {
+  EXPECT_DOUBLE_EQ(time_statistics({}).max, 0.0);
+  // Even count: the median is the mean of the two middle values.
+  const TimeStatistics even = time_statistics({4.0, 1.0, 3.0, 2.0});
+  EXPECT_DOUBLE_EQ(even.median, 2.5);
+  EXPECT_DOUBLE_EQ(even.p99, 4.0);  // rank ⌈3.96⌉ = 4
+  // 1 … 100: p99 is the 99th smallest (rank exactly 99), 1 … 200: the 198th.
+  std::vector<double> hundred, two_hundred;
+  for (int i = 1; i <= 100; ++i) hundred.push_back(i);
+  for (int i = 200; i >= 1; --i) two_hundred.push_back(i);
+  EXPECT_DOUBLE_EQ(time_statistics(hundred).p99, 99.0);
+  EXPECT_DOUBLE_EQ(time_statistics(hundred).median, 50.5);
+  EXPECT_DOUBLE_EQ(time_statistics(two_hundred).p99, 198.0);
+  EXPECT_DOUBLE_EQ(time_statistics(two_hundred).max, 200.0);
+  // 101 samples: rank ⌈99.99⌉ = 100.
+  hundred.push_back(101.0);
+  EXPECT_DOUBLE_EQ(time_statistics(hundred).p99, 100.0);
+  EXPECT_DOUBLE_EQ(time_statistics(hundred).median, 51.0);
+}
+
+TEST(Record, ResizeSizesEveryCableVector) {
+  Record r;
+  r.num_cables = 8;
+  r.resize(5);
+  EXPECT_EQ(r.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(r.tensions[k].size(), 8);
+    EXPECT_EQ(r.length_rates[k].size(), 8);
+  }
+  EXPECT_EQ(r.control_time_us.size(), 5u);
+  EXPECT_EQ(r.diagnostics.size(), 5u);
+}
+
+}  // namespace
+}  // namespace cdpr::sim
