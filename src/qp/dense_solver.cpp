@@ -528,6 +528,9 @@ struct DenseSolver::Impl {
 
   void fill(Result& result, Status status) {
     const Problem& pr = *problem;
+    // An active bound holds exactly, not to the rounding of the incremental updates.
+    for (int k = 0; k < q; ++k)
+      if (const int c = active(k); c < n) x(c) = side_of(c) > 0 ? pr.ub(c) : pr.lb(c);
     result.x = x;
     result.y_bounds.setZero(n);
     result.y_rows.setZero(m);

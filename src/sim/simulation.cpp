@@ -1,6 +1,7 @@
 #include "cdpr/sim/simulation.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -153,10 +154,13 @@ SimulationResult simulate(const model::RobotModel& model, const trajectory::Traj
       if (k + 1 >= decile_sample && next_progress_decile <= 10) {
         // Only long runs report; short ones would just add noise.
         if (wall > 2.0)
-          std::cerr << "[cdpr] " << controller.name() << ": " << next_progress_decile * 10
-                    << " % (t = " << format_number(t + period) << " s of "
-                    << format_number(duration) << " s, "
-                    << format_number(std::round(wall * 10.0) / 10.0) << " s wall)\n";
+        if (wall > 2.0) {
+          char line[160];
+          std::snprintf(line, sizeof line, "[cdpr] %.*s: %3d %% (t = %.2f of %.2f s, %.1f s wall)\n",
+                        static_cast<int>(controller.name().size()), controller.name().data(),
+                        next_progress_decile * 10, t + period, duration, wall);
+          std::cerr << line;
+        }
         ++next_progress_decile;
       }
     }

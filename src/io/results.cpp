@@ -1,0 +1,104 @@
+#include "cdpr/io/results.hpp"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "cdpr/core/error.hpp"
+
+namespace cdpr::io {
+namespace fs = std::filesystem;
+
+void write_file_atomic(const std::string& path, const std::string& contents) {
+  const fs::path target(path);
+  fs::path tmp = target;
+  tmp += ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot open for writing");
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw Error(path + ": write failed");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot rename into place (" + ec.message() + ")");
+  }
+}
+
+namespace {
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+}  // namespace
+
+std::string timeseries_csv(const sim::Record& record) {
+  const int m = record.num_cables;
+  std::string out;
+  out.reserve(record.size() * static_cast<std::size_t>(40 + 2 * m) * 12 + 512);
+  out += "t,x,y,z,roll,pitch,yaw,x_ref,y_ref,z_ref,roll_ref,pitch_ref,yaw_ref,e_trans,e_rot";
+  for (int i = 1; i <= m; ++i) out += ",tension_" + std::to_string(i);
+  out +=
+      ",tension_case,wrench_error,qp_status,qp_iterations,kkt_residual,clipped,control_time_us\n";
+  for (std::size_t k = 0; k < record.size(); ++k) {
+    append_number(out, record.time[k]);
+    for (int j = 0; j < 6; ++j) out += ',', append_number(out, record.pose[k][j]);
+    for (int j = 0; j < 6; ++j) out += ',', append_number(out, record.pose_ref[k][j]);
+    out += ',', append_number(out, record.error_translation[k]);
+    out += ',', append_number(out, record.error_rotation[k]);
+    for (int i = 0; i < m; ++i) out += ',', append_number(out, record.tensions[k][i]);
+    const control::ControlDiagnostics& d = record.diagnostics[k];
+    out += ',';
+    out += tension::to_string(d.tension_case);
+    out += ',', append_number(out, d.wrench_error_norm);
+    out += ',';
+    out += qp::to_string(d.qp_status);
+    out += ',' + std::to_string(d.qp_iterations);
+    out += ',', append_number(out, d.kkt_residual);
+    out += d.clipped ? ",1" : ",0";
+    out += ',', append_number(out, record.control_time_us[k]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string metrics_json(const sim::Metrics& m, const sim::SimulationResult& result,
+                         const std::string& controller) {
+  nlohmann::ordered_json j;
+  j["controller"] = controller;
+  j["max_translation_error"] = m.max_translation_error;
+  j["rms_translation_error"] = m.rms_translation_error;
+  j["max_rotation_error"] = m.max_rotation_error;
+  j["rms_rotation_error"] = m.rms_rotation_error;
+  j["max_tension"] = m.max_tension;
+  j["min_tension"] = m.min_tension;
+  j["max_tension_rate"] = m.max_tension_rate;
+  j["max_rms_tension_rate"] = m.max_rms_tension_rate;
+  j["energy"] = m.energy;
+  j["control_time_us"] = {{"median", m.control_time_us.median},
+                          {"p99", m.control_time_us.p99},
+                          {"max", m.control_time_us.max}};
+  j["status"] = std::string(sim::to_string(result.status));
+  j["complete"] = result.status == sim::SimulationStatus::completed;
+  j["stop_time"] = result.stop_time;
+  if (!result.message.empty()) j["message"] = result.message;
+  j["samples"] = result.record.size();
+  return j.dump(2) + "\n";
+}
+
+}  // namespace cdpr::io
