@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/core/error.hpp"
@@ -68,21 +67,24 @@ void write_run(const std::string& dir, const RunOutput& run) {
 }
 
 std::string metrics_csv(const std::vector<RunOutput>& runs) {
-  std::ostringstream os;
-  os.precision(10);
-  os << "controller,max_translation_error,rms_translation_error,max_rotation_error,"
-        "rms_rotation_error,max_tension,min_tension,max_tension_rate,max_rms_tension_rate,energy,"
-        "control_time_median_us,control_time_p99_us,control_time_max_us,status,stop_time\n";
+  // Shortest round-trip numbers: metrics.csv says exactly what each metrics.json says.
+  std::string out =
+      "controller,max_translation_error,rms_translation_error,max_rotation_error,"
+      "rms_rotation_error,max_tension,min_tension,max_tension_rate,max_rms_tension_rate,energy,"
+      "control_time_median_us,control_time_p99_us,control_time_max_us,stop_time\n";
   for (const RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
-    os << r.controller << ',' << m.max_translation_error << ',' << m.rms_translation_error << ','
-       << m.max_rotation_error << ',' << m.rms_rotation_error << ',' << m.max_tension << ','
-       << m.min_tension << ',' << m.max_tension_rate << ',' << m.max_rms_tension_rate << ','
-       << m.energy << ',' << m.control_time_us.median << ',' << m.control_time_us.p99 << ','
-       << m.control_time_us.max << ',' << sim::to_string(r.result.status) << ','
-       << r.result.stop_time << '\n';
+    out += r.controller;
+    for (double v : {m.max_translation_error, m.rms_translation_error, m.max_rotation_error,
+                     m.rms_rotation_error, m.max_tension, m.min_tension, m.max_tension_rate,
+                     m.max_rms_tension_rate, m.energy, m.control_time_us.median,
+                     m.control_time_us.p99, m.control_time_us.max, r.result.stop_time}) {
+      out += ',';
+      out += format_number(v);
+    }
+    out += '\n';
   }
-  return os.str();
+  return out;
 }
 
 namespace {
