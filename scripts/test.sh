@@ -12,6 +12,15 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON >/de
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
+echo "== Install, then build the examples against it with find_package(cdpr)"
+prefix=$(mktemp -d)
+cmake --install build --prefix "$prefix" >/dev/null
+cmake -S examples -B build/examples -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build build/examples -j "$jobs" >/dev/null
+build/examples/01_inspect_pose robots/hephaestus_standin.yaml
+build/examples/02_simulate_scenario scenarios/paper_disturbance.yaml smc
+rm -rf "$prefix"
+
 echo "== Sanitizer build (ASan + UBSan) and tests"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPR_SANITIZE=ON \
   -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
