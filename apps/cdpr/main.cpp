@@ -1,2 +1,64 @@
-// Placeholder entry point until the commands land (replaced by the inspect/simulate/compare CLI).
-int main() { return 0; }
+// cdpr: command-line front end. Thin by design: parse, call the library, print one line on error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "cdpr/core/error.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace cdpr::cli;
+  CLI::App app{"cdpr: model, simulate and control cable-driven parallel robots"};
+  app.require_subcommand(1);
+
+  InspectArgs inspect;
+  auto* cmd_inspect = app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
+  cmd_inspect->add_option("robot", inspect.robot, "robot file (YAML)")->required();
+  cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")->required()->expected(6);
+
+  SimulateArgs simulate;
+  auto* cmd_sim = app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
+  cmd_sim->add_option("scenario", simulate.scenario, "scenario file (YAML)")->required();
+  cmd_sim->add_option("--controller", simulate.controller, "pid_plus | smc | mpc")->required();
+  cmd_sim->add_option("--out", simulate.out, "output folder")->required();
+  cmd_sim->add_option("--dump-qp", simulate.dump_qp, "write every MPC QP to this JSON Lines file");
+  cmd_sim->add_option("--dump-from", simulate.dump_from, "first time of the QP dump (s)");
+  cmd_sim->add_option("--dump-to", simulate.dump_to, "last time of the QP dump (s)");
+  cmd_sim->add_flag("--quiet", simulate.quiet, "no progress on stderr");
+  cmd_sim->add_flag("--force", simulate.force, "run even if the pre-flight check refuses the task");
+
+  CompareArgs compare;
+  auto* cmd_cmp = app.add_subcommand("compare", "Run every controller of a scenario; write the study");
+  cmd_cmp->add_option("scenario", compare.scenario, "scenario file (YAML)")->required();
+  cmd_cmp->add_option("--out", compare.out, "output folder")->required();
+  cmd_cmp->add_option("--controllers", compare.controllers, "subset to run (default: all configured)");
+  cmd_cmp->add_flag("--quiet", compare.quiet, "no progress on stderr");
+  cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
+  bool no_figures = false;
+  cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // A bad argument is a bad input like a bad file: one line, exit 2.
+    std::fprintf(stderr, "cdpr: %s (see cdpr --help)\n", e.what());
+    return kExitBadInput;
+  }
+  compare.figures = !no_figures;
+  try {
+    if (*cmd_inspect) return run_inspect(inspect);
+    if (*cmd_sim) return run_simulate(simulate);
+    if (*cmd_cmp) return run_compare(compare);
+  } catch (const cdpr::InputError& e) {
+    std::fprintf(stderr, "cdpr: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cdpr: error: %s\n", e.what());
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

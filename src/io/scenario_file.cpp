@@ -3,6 +3,7 @@
 // delegated to load_robot and keeps its own name in its errors.
 #include "cdpr/io/scenario_file.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -16,6 +17,10 @@ namespace {
 using namespace detail;
 
 constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
+// The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
+constexpr long long kMaxMpcVariables = 2000;
+// The record and timeseries.csv hold every control sample (about 1 kB each with the CSV text).
+constexpr double kMaxControlSamples = 1e6;
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -49,15 +54,42 @@ double read_positive(const YAML::Node& map, std::string_view key, const std::str
   return read_number_at_least(node, field, file, 0.0, true, unit);
 }
 
-// The robot path as written, resolved against the scenario's folder (absolute paths stay).
-std::string resolve_robot_path(const YAML::Node& node, const std::string& scenario_path) {
+// The robot path as written, resolved against `base_dir` (absolute paths stay).
+std::string resolve_robot_path(const YAML::Node& node, const std::string& scenario_path,
+                               const std::string& base_dir) {
   const std::string written = read_string(node, "robot", scenario_path);
   if (written.empty())
     fail(node, "robot", "an empty path", "the path of a robot file (YAML)", scenario_path);
+  if (written.find('\0') != std::string::npos)
+    fail(node, "robot", "a path with a NUL byte", "the path of a robot file (YAML)", scenario_path);
   const std::filesystem::path robot(written);
   const std::filesystem::path resolved =
-      robot.is_absolute() ? robot : std::filesystem::path(scenario_path).parent_path() / robot;
+      robot.is_absolute() ? robot : std::filesystem::path(base_dir) / robot;
   return resolved.lexically_normal().string();
+}
+
+// The trajectory must be one LineTrajectory accepts, with a finite duration that the run can
+// record: a config it refuses (huge distances overflow the profile) is the file's error.
+void check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryConfig& config,
+                      double control_period, const std::string& file) {
+  double duration = 0.0;
+  try {
+    duration = trajectory::LineTrajectory(config).duration();
+  } catch (const ArgumentError& error) {
+    fail(node, "trajectory", std::string("a trajectory it cannot plan (") + error.what() + ")",
+         "finite poses and limits giving a finite motion", file);
+  }
+  if (!std::isfinite(duration))
+    fail(node, "trajectory", "a motion of non-finite duration",
+         "limits giving a finite motion time", file);
+  const double samples = duration / control_period;
+  if (!(samples <= kMaxControlSamples))
+    fail(node, "control_period",
+         format_number(control_period) + " s for a " + format_number(duration) + " s run (" +
+             format_number(std::floor(samples)) + " samples)",
+         "at most " + format_number(kMaxControlSamples) +
+             " control samples (trajectory duration / control_period)",
+         file);
 }
 
 trajectory::LineTrajectoryConfig read_trajectory(const YAML::Node& node, const std::string& file) {
@@ -186,7 +218,7 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file) {
   return s;
 }
 
-Scenario parse_scenario(const YAML::Node& root, const std::string& file) {
+Scenario parse_root(const YAML::Node& root, const std::string& file, const std::string& base_dir) {
   if (!root.IsDefined() || root.IsNull())
     throw InputError("", "an empty document",
                      "a scenario (a map with keys robot, control_period, trajectory, ...)", file,
@@ -199,7 +231,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file) {
   sc.path = file;
 
   const YAML::Node robot = require(root, "robot", "", file, "the path of a robot file (YAML)");
-  sc.robot_path = resolve_robot_path(robot, file);
+  sc.robot_path = resolve_robot_path(robot, file, base_dir);
   // A missing robot file is the scenario's error (the path is written there); errors inside
   // the robot file name the robot file.
   std::error_code ec;
@@ -213,8 +245,10 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file) {
   sc.simulation.control_period =
       read_number_at_least(period, "control_period", file, 0.0, true, "s");
 
-  sc.trajectory = read_trajectory(
-      require(root, "trajectory", "", file, "a map with start, goal, max_velocity, ..."), file);
+  const YAML::Node trajectory_node =
+      require(root, "trajectory", "", file, "a map with start, goal, max_velocity, ...");
+  sc.trajectory = read_trajectory(trajectory_node, file);
+  check_trajectory(trajectory_node, sc.trajectory, sc.simulation.control_period, file);
   if (const YAML::Node d = optional(root, "disturbances"); d.IsDefined())
     sc.simulation.disturbances = read_disturbances(d, file);
 
@@ -234,7 +268,18 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& file) {
     if (const YAML::Node n = optional(c, "pid_plus"); n.IsDefined())
       sc.pid_plus = read_pid_plus(n, file, sc.robot->num_cables());
     if (const YAML::Node n = optional(c, "smc"); n.IsDefined()) sc.smc = read_smc(n, file);
-    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined()) sc.mpc = read_mpc(n, file);
+    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined()) {
+      sc.mpc = read_mpc(n, file);
+      const long long cables = sc.robot->num_cables();
+      if (sc.mpc->horizon * cables > kMaxMpcVariables) {
+        const YAML::Node horizon = optional(n, "horizon");
+        fail(horizon, "controllers.mpc.horizon",
+             "an integer in [1, " + std::to_string(kMaxMpcVariables / cables) + "] for m = " +
+                 std::to_string(cables) + " cables (the dense MPC QP has m*horizon variables, " +
+                 "at most " + std::to_string(kMaxMpcVariables) + ")",
+             file);
+      }
+    }
   }
   return sc;
 }
@@ -251,7 +296,14 @@ std::vector<std::string> Scenario::controller_names() const {
 
 Scenario load_scenario(const std::string& path) {
   const std::string text = read_text_file(path, "scenario file (YAML)");
-  return guard_yaml(path, [&] { return parse_scenario(parse_document(text, path), path); });
+  return parse_scenario(text, path, std::filesystem::path(path).parent_path().string());
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file_name,
+                        const std::string& base_dir) {
+  return guard_yaml(file_name, [&] {
+    return parse_root(parse_document(yaml_text, file_name), file_name, base_dir);
+  });
 }
 
 }  // namespace cdpr::io

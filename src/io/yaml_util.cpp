@@ -1,6 +1,7 @@
 #include "yaml_util.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <cerrno>
 #include <cmath>
@@ -14,7 +15,8 @@
 namespace cdpr::io::detail {
 namespace {
 
-constexpr std::size_t kMaxValueText = 40;  // longer scalars are cut in messages
+constexpr std::size_t kMaxValueText = 40;                     // longer scalars are cut in messages
+constexpr std::size_t kMaxFileBytes = std::size_t{16} << 20;  // robot and scenario files are tiny
 
 std::string join_keys(std::initializer_list<std::string_view> keys) {
   std::string s;
@@ -104,10 +106,18 @@ std::string read_text_file(const std::string& path, const std::string& what) {
     throw InputError("", std::string("a file that cannot be opened (") + std::strerror(errno) + ")",
                      "an existing, readable " + what, path);
   }
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read in chunks up to a cap: a file named by a user may be endless (/proc, a huge log).
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes)
+      throw InputError("", "a file of more than " + std::to_string(kMaxFileBytes >> 20) + " MiB",
+                       "a " + what + " of at most " + std::to_string(kMaxFileBytes >> 20) + " MiB",
+                       path);
+  }
   if (in.bad()) throw InputError("", "a read error", "an existing, readable " + what, path);
-  return text.str();
+  return text;
 }
 
 InputError from_yaml_exception(const YAML::Exception& error, const std::string& file) {
@@ -121,18 +131,88 @@ InputError from_yaml_exception(const YAML::Exception& error, const std::string& 
                     line);
 }
 
+namespace {
+
+// Sees the events of one document without building it: whether it holds anything but a null,
+// and where its content starts.
+class DocumentProbe final : public YAML::EventHandler {
+ public:
+  bool has_content = false;
+  YAML::Mark mark = YAML::Mark::null_mark();
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    note(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& m) {
+    if (!has_content) mark = m;
+    has_content = true;
+  }
+};
+
+// Whether text that yaml-cpp read as a null document really says nothing: only blanks, comments,
+// directives, document markers and the spellings of null.
+bool only_null_text(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    std::string word = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
+    if (word[0] == '%') continue;
+    if (word.rfind("---", 0) == 0 || word.rfind("...", 0) == 0) {
+      word = word.substr(3);
+      const auto rest = word.find_first_not_of(" \t");
+      if (rest == std::string::npos) continue;
+      word = word.substr(rest);
+    }
+    if (word != "~" && word != "null" && word != "Null" && word != "NULL") return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 YAML::Node parse_document(const std::string& text, const std::string& file) {
-  std::vector<YAML::Node> documents;
+  // Not YAML::LoadAll: yaml-cpp 0.7 loops forever there on a stray flow indicator such as ","
+  // (yaml-cpp issue #1040, fixed upstream by stopping at the first empty document). One document
+  // is loaded; a second one is only probed, and an empty one after the first is ignored.
+  YAML::Node document;
+  DocumentProbe second;
   try {
-    documents = YAML::LoadAll(text);
+    document = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentProbe first;
+    if (parser.HandleNextDocument(first)) (void)parser.HandleNextDocument(second);
   } catch (const YAML::Exception& error) {
     throw from_yaml_exception(error, file);
   }
-  if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (documents.size() > 1)
-    throw InputError("YAML syntax", std::to_string(documents.size()) + " documents",
-                     "one YAML document", file, line_of(documents[1]));
-  return documents.front();
+  if (second.has_content)
+    throw InputError("YAML syntax", "a second document", "one YAML document", file,
+                     second.mark.is_null() ? -1 : second.mark.line + 1);
+  if (document.IsNull() && !only_null_text(text))
+    throw InputError("YAML syntax", "text that parses to no document (a stray ',' or bracket?)",
+                     "valid YAML", file, 1);
+  return document;
 }
 
 void require_map(const YAML::Node& node, const std::string& path, const std::string& file,

@@ -32,8 +32,15 @@ struct Scenario {
 
 Scenario load_scenario(const std::string& path);
 
+//! The same from text already read: `file_name` names the scenario in errors (and becomes
+//! Scenario::path); a relative robot path resolves against `base_dir` ("" = the current folder).
+//! load_scenario(path) is parse_scenario(text of path, path, folder of path).
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file_name,
+                        const std::string& base_dir);
+
 //! Builds the named controller ("pid_plus", "smc", "mpc") from the scenario. Throws InputError
 //! (field "controllers.NAME") when the scenario does not configure it.
-std::unique_ptr<control::Controller> make_controller(const Scenario& scenario, const std::string& name);
+std::unique_ptr<control::Controller> make_controller(const Scenario& scenario,
+                                                     const std::string& name);
 
 }  // namespace cdpr::io

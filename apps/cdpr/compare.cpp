@@ -1,0 +1,110 @@
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/io/results.hpp"
+#include "cdpr/io/scenario_file.hpp"
+#include "cdpr/io/study.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+#include "commands.hpp"
+
+extern char** environ;
+
+namespace cdpr::cli {
+namespace fs = std::filesystem;
+namespace {
+
+std::string python_interpreter() {
+  if (const char* env = std::getenv("CDPR_PYTHON"); env != nullptr && *env) return env;
+  // Debian's python3-matplotlib serves /usr/bin/python3; another python3 may come first on PATH.
+  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+//! Runs `python -m cdpr_study DIR` and returns its exit status.
+int draw_figures_and_report(const std::string& dir) {
+  const std::string python = python_interpreter();
+  const std::string pythonpath = io::study_python_dir();
+  ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
+  std::vector<std::string> args = {python, "-m", "cdpr_study", dir};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  int status = 0;
+  if (::waitpid(pid, &status, 0) < 0) return 127;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+void print_summary(const std::vector<io::RunOutput>& runs) {
+  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller", "max e [mm]",
+               "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]", "rms dtau", "energy [J]",
+               "step [us]");
+  for (const io::RunOutput& r : runs) {
+    const sim::Metrics& m = r.metrics;
+    std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f %12.0f %12.0f %10.1f %10.1f%s\n",
+                 r.controller.c_str(), 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
+                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate, m.max_rms_tension_rate,
+                 m.energy, m.control_time_us.median,
+                 r.result.status == sim::SimulationStatus::completed ? "" : "  (stopped early)");
+  }
+}
+
+}  // namespace
+
+int run_compare(const CompareArgs& args) {
+  const io::Scenario scenario = io::load_scenario(args.scenario);
+  std::vector<std::string> names = args.controllers.empty() ? scenario.controller_names() : args.controllers;
+  if (names.empty())
+    throw InputError("controllers", "none", "at least one of pid_plus, smc, mpc", scenario.path);
+  // Refuse unknown or unconfigured names before anything runs.
+  for (const std::string& name : names) (void)io::make_controller(scenario, name);
+  if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
+
+  std::error_code ec;
+  fs::create_directories(args.out, ec);
+  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
+  // A previous study's report must not look like this one's while it runs.
+  for (const char* stale : {"report.md", "metrics.csv"}) fs::remove(fs::path(args.out) / stale, ec);
+
+  std::vector<io::RunOutput> runs;
+  bool all_complete = true;
+  for (const std::string& name : names) {
+    if (!args.quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
+    io::RunOptions options;
+    options.progress = !args.quiet;
+    runs.push_back(io::run_scenario(scenario, name, options));
+    io::write_run((fs::path(args.out) / name).string(), runs.back());
+    if (runs.back().result.status != sim::SimulationStatus::completed) {
+      all_complete = false;
+      std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", name.c_str(),
+                   runs.back().result.stop_time, runs.back().result.message.c_str());
+    }
+  }
+  const trajectory::LineTrajectory reference(scenario.trajectory);
+  io::write_file_atomic((fs::path(args.out) / "scenario.json").string(),
+                        io::scenario_json(scenario, reference.duration()));
+  io::write_file_atomic((fs::path(args.out) / "metrics.csv").string(), io::metrics_csv(runs));
+  print_summary(runs);
+
+  if (args.figures) {
+    const int rc = draw_figures_and_report(args.out);
+    if (rc != 0) {
+      std::fprintf(stderr,
+                   "cdpr: %s: the figures and report.md could not be made (python exit %d); "
+                   "metrics are in %s/metrics.csv\n",
+                   args.out.c_str(), rc, args.out.c_str());
+      return kExitFailure;
+    }
+  }
+  return all_complete ? kExitOk : kExitDiverged;
+}
+
+}  // namespace cdpr::cli

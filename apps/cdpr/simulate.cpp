@@ -1,0 +1,84 @@
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/io/qp_dump.hpp"
+#include "cdpr/io/scenario_file.hpp"
+#include "cdpr/io/study.hpp"
+#include "cdpr/sim/preflight.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+#include "commands.hpp"
+
+namespace cdpr::cli {
+
+bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
+                          bool force) {
+  const trajectory::LineTrajectory reference(scenario.trajectory);
+  const sim::PreflightReport report = sim::preflight(*scenario.robot, reference, scenario.tension);
+  const std::string line = report.summary();
+  switch (report.verdict) {
+    case sim::PreflightVerdict::ok:
+      return true;
+    case sim::PreflightVerdict::thin_margin:
+      std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s\n", scenario_file.c_str(),
+                   line.c_str());
+      return true;
+    case sim::PreflightVerdict::refused:
+      if (force) {
+        std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s; running anyway (--force)\n",
+                     scenario_file.c_str(), line.c_str());
+        return true;
+      }
+      std::fprintf(stderr, "cdpr: %s: pre-flight: %s (--force runs it anyway)\n",
+                   scenario_file.c_str(), line.c_str());
+      return false;
+  }
+  return false;
+}
+
+int run_simulate(const SimulateArgs& args) {
+  const io::Scenario scenario = io::load_scenario(args.scenario);
+  (void)io::make_controller(scenario, args.controller);  // an unknown name fails before anything
+  if (!args.dump_qp.empty() && args.controller != "mpc")
+    throw InputError("--dump-qp", args.dump_qp,
+                     "--controller mpc (only the MPC solves a QP per step)");
+  if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
+  // Fail on an unusable output folder now, not after the run.
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
+
+  io::RunOptions options;
+  options.progress = !args.quiet;
+  std::unique_ptr<io::QpDumpWriter> dump;
+  if (!args.dump_qp.empty()) {
+    dump = std::make_unique<io::QpDumpWriter>(args.dump_qp);
+    options.on_mpc_qp = [&](double t, const qp::Problem& p, const qp::Result& r) {
+      if (t >= args.dump_from - 1e-12 && t <= args.dump_to + 1e-12) dump->write(t, p, r);
+    };
+  }
+  const io::RunOutput run = io::run_scenario(scenario, args.controller, options);
+  io::write_run(args.out, run);
+  if (dump) dump->close();
+  if (run.result.status != sim::SimulationStatus::completed) {
+    std::fprintf(stderr,
+                 "cdpr: %s: %s stopped at t = %g s: %s (partial results in %s, marked "
+                 "complete=false)\n",
+                 args.scenario.c_str(), args.controller.c_str(), run.result.stop_time,
+                 run.result.message.c_str(), args.out.c_str());
+    return kExitDiverged;
+  }
+  if (!args.quiet) {
+    const sim::Metrics& m = run.metrics;
+    std::fprintf(stderr,
+                 "%s: max e_trans %.3f mm, rms %.3f mm, max tension %.0f N, max rate %.0f N/s, "
+                 "energy %.1f J, step %.1f us median -> %s\n",
+                 args.controller.c_str(), 1e3 * m.max_translation_error,
+                 1e3 * m.rms_translation_error, m.max_tension, m.max_tension_rate, m.energy,
+                 m.control_time_us.median, args.out.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace cdpr::cli

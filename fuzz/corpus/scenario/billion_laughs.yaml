@@ -1,0 +1,6 @@
+robot: ../robots/hephaestus_standin.yaml
+a: &a [1,1,1,1,1,1,1,1,1]
+b: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a]
+c: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b]
+d: &d [*c,*c,*c,*c,*c,*c,*c,*c,*c]
+disturbances: [*d,*d,*d,*d,*d,*d,*d,*d,*d]

@@ -1,0 +1,30 @@
+// libFuzzer target: the scenario file loader (parse_scenario, relative robot paths resolved
+// against the source tree's scenarios/ folder so that the seeds load their robot). On success the
+// scenario must be usable: its trajectory plans and the pre-flight check runs without throwing.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/io/scenario_file.hpp"
+#include "cdpr/sim/preflight.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const cdpr::io::Scenario scenario =
+        cdpr::io::parse_scenario(text, "fuzz.yaml", CDPR_FUZZ_SCENARIO_DIR);
+    const cdpr::trajectory::LineTrajectory reference(scenario.trajectory);
+    cdpr::sim::PreflightSettings settings;
+    settings.max_samples = 20;  // bounded work per input
+    const cdpr::sim::PreflightReport report =
+        cdpr::sim::preflight(*scenario.robot, reference, scenario.tension, settings);
+    if (report.summary().find('\n') != std::string::npos) std::abort();
+  } catch (const cdpr::InputError& error) {
+    const std::string message = error.what();
+    if (message.empty() || message.find('\n') != std::string::npos) std::abort();
+  }
+  return 0;
+}

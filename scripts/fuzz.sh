@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Fuzzes the YAML loaders (robot and scenario files) with libFuzzer + ASan + UBSan for a bounded
+# time and exits non-zero on any finding: a crash, a sanitizer report, a leak, an exception other
+# than cdpr::InputError, a multi-line error message, a hang (> 5 s per input) or > 2 GB of memory.
+#   FUZZ_SECONDS   total fuzzing time, shared by the targets (default 60)
+#   FUZZ_BUILD     build folder (default build-fuzz)
+# Findings are kept in $FUZZ_BUILD/findings/ (reproduce: $FUZZ_BUILD/fuzz/TARGET FILE).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build=${FUZZ_BUILD:-build-fuzz}
+total=${FUZZ_SECONDS:-60}
+targets=(robot_file_fuzz scenario_file_fuzz)
+per_target=$(( total / ${#targets[@]} ))
+(( per_target >= 1 )) || per_target=1
+
+cxx=${FUZZ_CXX:-$(command -v clang++ || command -v clang++-14 || true)}
+if [ -z "$cxx" ]; then
+  echo "fuzz.sh: clang++ not found (Debian: apt-get install clang libclang-rt-14-dev)" >&2
+  exit 1
+fi
+
+echo "== configure $build ($cxx)"
+cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCDPR_BUILD_FUZZERS=ON -DCDPR_BUILD_TESTS=OFF -DCDPR_BUILD_BENCHMARKS=OFF \
+  -DCDPR_BUILD_APPS=OFF -DCDPR_WARNINGS_AS_ERRORS=OFF >/dev/null
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+
+findings="$build/findings"
+mkdir -p "$findings"
+status=0
+for target in "${targets[@]}"; do
+  corpus="$build/corpus/$target"
+  mkdir -p "$corpus"
+  case $target in
+    robot_file_fuzz) seeds=(fuzz/corpus/robot robots) ;;
+    scenario_file_fuzz) seeds=(fuzz/corpus/scenario scenarios) ;;
+  esac
+  for dir in "${seeds[@]}"; do cp -f "$dir"/*.yaml "$corpus"/ 2>/dev/null || true; done
+  log="$build/$target.log"
+  echo "== $target: ${per_target} s on $(ls "$corpus" | wc -l) inputs"
+  set +e
+  ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$build/fuzz/$target" "$corpus" -dict=fuzz/yaml.dict -max_total_time="$per_target" \
+    -timeout=5 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+    -artifact_prefix="$findings/$target-" >"$log" 2>&1
+  rc=$?
+  set -e
+  grep -E "^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)|^#[0-9]+.*DONE" \
+    "$log" || true
+  if [ $rc -ne 0 ]; then
+    echo "fuzz.sh: $target found a problem (exit $rc); log: $root/$log" >&2
+    grep -E "ERROR|SUMMARY|terminate|Test unit written" "$log" | head -20 >&2 || true
+    status=1
+  fi
+done
+exit $status

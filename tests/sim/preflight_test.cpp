@@ -1,0 +1,293 @@
+// The pre-flight check: static feasibility, capacity margin and pose validity along a reference.
+// Independent truths: the unique tensions W⁻¹f of a 6-cable robot, bisection on shrunken tension
+// limits with the distributor, and direct checks of W τ = −g at the reported poses.
+#include "cdpr/sim/preflight.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/model/dynamics.hpp"
+#include "cdpr/model/kinematics.hpp"
+#include "cdpr/tension/tension_distribution.hpp"
+#include "cdpr/trajectory/line_trajectory.hpp"
+#include "model/random_robot.hpp"
+#include "paper_setup.hpp"
+#include "support/matrix_compare.hpp"
+
+namespace cdpr::sim {
+namespace {
+
+model::RobotModel standin_with_com(const Vector3& com) {
+  model::RobotDescription d = test::hephaestus_standin_description();
+  d.com_platform = com;
+  return model::RobotModel(d);
+}
+
+// Is there a static tension distribution with every τ_i in [τmin_i + s, τmax_i − s] at this pose?
+// Answered by the distributor on a robot with shrunken limits (a different QP than the margin's).
+bool holds_with_slack(const model::RobotDescription& description, const model::PlatformPose& pose,
+                      double slack_N) {
+  model::RobotDescription shrunk = description;
+  for (auto& c : shrunk.cables) {
+    c.tension_min += slack_N;
+    c.tension_max -= slack_N;
+  }
+  const model::RobotModel robot(shrunk);
+  const model::CableState cables = model::cable_state(robot, pose);
+  model::DynamicsTerms dynamics;
+  model::compute_mass_and_gravity(robot, pose, dynamics);
+  tension::TensionDistributor distributor(robot);
+  VectorX tensions;
+  return distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tensions).kind ==
+         tension::TensionCase::exact;
+}
+
+double margin_at(const model::RobotModel& robot, const model::PlatformPose& pose) {
+  const model::CableState cables = model::cable_state(robot, pose);
+  model::DynamicsTerms dynamics;
+  model::compute_mass_and_gravity(robot, pose, dynamics);
+  return static_capacity_margin(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
+}
+
+TEST(StaticCapacityMargin, SixCablesEqualsTheMarginOfTheUniqueTensions) {
+  // With m = 6 and W invertible the static tensions are unique, τ = W⁻¹(−g), so the capacity
+  // margin is exactly min_i min(τ_i − τmin_i, τmax_i − τ_i), also when negative (infeasible).
+  std::mt19937 rng(20240611);
+  int checked = 0, negative = 0;
+  for (int trial = 0; trial < 200 && checked < 40; ++trial) {
+    const model::RobotModel robot(test::random_robot_description(rng, 6));
+    const model::PlatformPose pose{test::uniform_vector(rng, -2.0, 2.0) + Vector3(0, 0, 5),
+                                   test::random_rotation(rng)};
+    const model::CableState cables = model::cable_state(robot, pose);
+    Eigen::FullPivLU<Matrix6> lu(Matrix6(cables.wrench_matrix));
+    if (lu.rcond() < 1e-6) continue;
+    model::DynamicsTerms dynamics;
+    model::compute_mass_and_gravity(robot, pose, dynamics);
+    const Vector6 tau = lu.solve(-dynamics.gravity_wrench);
+    const double expected =
+        (tau - robot.tension_min()).cwiseMin(robot.tension_max() - tau).minCoeff();
+    const double margin =
+        static_capacity_margin(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
+    EXPECT_NEAR(margin, expected, 1e-6 * std::max(1.0, std::abs(expected))) << "trial " << trial;
+    ++checked;
+    negative += expected < 0.0;
+  }
+  EXPECT_GE(checked, 40);
+  EXPECT_GT(negative, 0);  // the sweep covers infeasible poses too
+}
+
+// s* is the largest feasible slack: feasible just below it, infeasible just above.
+void expect_largest_slack(const model::RobotDescription& d, const model::PlatformPose& pose,
+                          double margin, int trial) {
+  EXPECT_TRUE(holds_with_slack(d, pose, margin - 1e-3 * std::max(1.0, margin))) << trial;
+  EXPECT_FALSE(holds_with_slack(d, pose, margin + 1e-3 * std::max(1.0, margin))) << trial;
+}
+
+TEST(StaticCapacityMargin, RedundantRobotsAgreeWithBisectionOnShrunkenLimits) {
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int trial = 0; trial < 3000 && checked < 6; ++trial) {
+    const model::RobotDescription d =
+        test::random_robot_description(rng, std::uniform_int_distribution<int>(7, 10)(rng));
+    const model::RobotModel robot(d);
+    const model::PlatformPose pose{test::uniform_vector(rng, -1.5, 1.5) + Vector3(0, 0, 5),
+                                   Matrix3::Identity()};
+    const double margin = margin_at(robot, pose);
+    const double half_range = 0.5 * (robot.tension_max() - robot.tension_min()).minCoeff();
+    if (!(margin > 1.0) || margin > half_range - 1.0) continue;
+    expect_largest_slack(d, pose, margin, trial);
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+TEST(StaticCapacityMargin, StandInAtRandomPosesAgreesWithBisection) {
+  // The 8-cable stand-in with random CoM offsets, masses and poses inside its frame.
+  std::mt19937 rng(11);
+  int checked = 0, infeasible = 0;
+  for (int trial = 0; trial < 200 && checked < 30; ++trial) {
+    model::RobotDescription d = test::hephaestus_standin_description();
+    d.com_platform = test::uniform_vector(rng, -1.0, 1.0);
+    d.mass = test::uniform(rng, 200.0, 3000.0);
+    const model::RobotModel robot(d);
+    const model::PlatformPose pose{
+        Vector3(test::uniform(rng, 1.0, 3.0), test::uniform(rng, -4.0, 4.0),
+                test::uniform(rng, 2.0, 10.0)),
+        rotation_from_rpy(test::uniform_vector(rng, -0.3, 0.3))};
+    const double margin = margin_at(robot, pose);
+    if (margin < 0.0) {
+      ++infeasible;  // then no distribution within the limits exists at all
+      EXPECT_FALSE(holds_with_slack(d, pose, 0.0)) << trial;
+      continue;
+    }
+    expect_largest_slack(d, pose, margin, trial);
+    ++checked;
+  }
+  EXPECT_GE(checked, 30);
+}
+
+TEST(Preflight, PaperScenarioIsOkWithAWideMargin) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
+  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  const PreflightReport report = preflight(robot, reference, {});
+  EXPECT_EQ(report.verdict, PreflightVerdict::ok) << report.summary();
+  EXPECT_EQ(report.failure, PreflightFailure::none);
+  // Every 10 ms plus both end points.
+  EXPECT_EQ(report.samples, static_cast<int>(std::ceil(reference.duration() / 0.01)) + 1);
+  EXPECT_NEAR(report.thin_margin_threshold, 0.05 * (14000.0 - 100.0), 1e-9);
+  EXPECT_GT(report.capacity_margin, 5000.0);
+  // The reported minimum is a true capacity margin at the reported pose.
+  const model::PlatformPose at = model::PlatformPose::from_vector(report.capacity_margin_pose);
+  EXPECT_NEAR(margin_at(robot, at), report.capacity_margin, 1e-3);
+  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.capacity_margin - 1.0));
+  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.capacity_margin + 1.0));
+  EXPECT_NE(report.summary().find("ok"), std::string::npos);
+}
+
+TEST(Preflight, PrintedComOffsetOfFiveMetresLeavesAThinMargin) {
+  // The issue: "the paper's printed CoM offset of [0 5 0] m leaves the stand-in only about 270 N
+  // of static margin on the paper's path". That is the min-norm tensions' headroom to τmax; the
+  // capacity margin (any distribution) is smaller still, at the start pose.
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 5.0, 0.0));
+  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  const PreflightReport report = preflight(robot, reference, {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::thin_margin) << report.summary();
+  EXPECT_NEAR(report.min_norm_headroom, 270.0, 20.0);
+  EXPECT_TRUE(report.min_norm_headroom_cable == 2 || report.min_norm_headroom_cable == 3)
+      << "the upper cables on the +y tower carry the CoM moment";
+  EXPECT_GT(report.capacity_margin, 100.0);
+  EXPECT_LT(report.capacity_margin, report.min_norm_headroom);
+  EXPECT_LT(report.capacity_margin, report.thin_margin_threshold);
+  EXPECT_NEAR(report.capacity_margin_time, 0.0, 1e-12);
+  const model::PlatformPose at = model::PlatformPose::from_vector(report.capacity_margin_pose);
+  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.capacity_margin - 1.0));
+  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.capacity_margin + 1.0));
+  const std::string line = report.summary();
+  EXPECT_NE(line.find("thin static tension margin"), std::string::npos) << line;
+  EXPECT_EQ(line.find('\n'), std::string::npos);
+}
+
+// Zero gravity and τmin = 0: τ = 0 holds the platform anywhere, so only the geometric checks
+// can refuse a task.
+model::RobotDescription weightless_standin() {
+  model::RobotDescription d = test::hephaestus_standin_description();
+  d.gravity = 0.0;
+  for (auto& c : d.cables) c.tension_min = 0.0;
+  return d;
+}
+
+// A reference from the paper's start to `goal`, with the paper's limits.
+trajectory::LineTrajectory paper_line_to(const PoseVector& goal) {
+  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  c.goal = goal;
+  return trajectory::LineTrajectory(c);
+}
+
+void expect_first_failure_time(const model::RobotModel& robot, const trajectory::Trajectory& ref,
+                               const PreflightReport& report) {
+  // The failing pose is the reference at the failing time, and 10 ms earlier it was feasible.
+  const trajectory::TrajectorySample s = ref.sample(report.failure_time);
+  EXPECT_TRUE(test::matrices_near(s.pose, report.failure_pose, 1e-12, false));
+  ASSERT_GT(report.failure_time, 0.0);
+  const trajectory::TrajectorySample before = ref.sample(report.failure_time - 0.01);
+  EXPECT_TRUE(holds_with_slack(robot.description(), {before.pose.head<3>(), before.rotation}, 0.0));
+  EXPECT_FALSE(holds_with_slack(robot.description(), {s.pose.head<3>(), s.rotation}, 0.0));
+}
+
+TEST(Preflight, GoalAboveTheTopAnchorsIsRefusedWhereItBecomesInfeasible) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
+  PoseVector goal;
+  goal << 2.0, 0.0, 16.0, 0.0, 0.0, 0.0;  // drawing points are at z = 13 m and 0
+  const trajectory::LineTrajectory reference = paper_line_to(goal);
+  const PreflightReport report = preflight(robot, reference, {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused);
+  EXPECT_EQ(report.failure, PreflightFailure::wrench_infeasible);
+  EXPECT_LT(report.failure_time, reference.duration());
+  EXPECT_GT(report.failure_pose[2], 4.0);
+  EXPECT_LT(report.failure_pose[2], 13.0);
+  expect_first_failure_time(robot, reference, report);
+  const std::string line = report.summary();
+  EXPECT_NE(line.find("refused at t = "), std::string::npos) << line;
+  EXPECT_NE(line.find("infeasible"), std::string::npos) << line;
+}
+
+TEST(Preflight, GoalOutsideTheAnchorBoxIsRefused) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
+  PoseVector goal;
+  goal << 9.0, 0.0, 4.0, 0.0, 0.0, 0.0;  // drawing points span x ∈ [0, 4] m
+  const trajectory::LineTrajectory reference = paper_line_to(goal);
+  const PreflightReport report = preflight(robot, reference, {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused);
+  EXPECT_EQ(report.failure, PreflightFailure::wrench_infeasible);
+  EXPECT_LT(report.failure_pose[0], 9.0);
+  expect_first_failure_time(robot, reference, report);
+}
+
+TEST(Preflight, PitchAtNinetyDegreesIsRefusedAsEulerSingularity) {
+  const model::RobotModel robot(weightless_standin());
+  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  c.goal = c.start;
+  c.goal[4] = std::numbers::pi / 2.0;
+  const trajectory::LineTrajectory reference(c);
+  const PreflightReport report = preflight(robot, reference, {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();
+  EXPECT_EQ(report.failure, PreflightFailure::euler_singularity) << report.summary();
+  EXPECT_LE(std::abs(std::cos(report.failure_pose[4])), 1e-2);
+  // The previous sample was still clear of the threshold.
+  EXPECT_GT(std::abs(std::cos(reference.sample(report.failure_time - 0.01).pose[4])), 1e-2);
+}
+
+TEST(Preflight, ZeroLengthCableIsRefusedNamingTheCable) {
+  // Cable 5's drawing point moved onto where its attachment point is at the goal.
+  model::RobotDescription d = weightless_standin();
+  const trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  d.cables[5].anchor_world = c.goal.head<3>() + d.cables[5].attachment_platform;
+  const model::RobotModel robot(d);
+  const trajectory::LineTrajectory reference(c);
+  PreflightSettings settings;
+  settings.min_cable_length = 0.05;
+  const PreflightReport report = preflight(robot, reference, {}, settings);
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();
+  ASSERT_EQ(report.failure, PreflightFailure::cable_length) << report.summary();
+  EXPECT_EQ(report.failure_cable, 5);
+  const model::PlatformPose at = model::PlatformPose::from_vector(report.failure_pose);
+  const double length =
+      (d.cables[5].anchor_world - at.position_world - at.rotation * d.cables[5].attachment_platform)
+          .norm();
+  EXPECT_LE(length, 0.05);
+  EXPECT_NE(report.summary().find("cables[5]"), std::string::npos) << report.summary();
+}
+
+TEST(Preflight, LongReferencesAreSampledWithinTheBudget) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
+  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  c.hold = 1e6;  // s: 1e8 samples at 10 ms
+  const trajectory::LineTrajectory reference(c);
+  PreflightSettings settings;
+  settings.max_samples = 500;
+  const PreflightReport report = preflight(robot, reference, {}, settings);
+  EXPECT_EQ(report.verdict, PreflightVerdict::ok);
+  EXPECT_EQ(report.samples, 500);
+}
+
+TEST(Preflight, InvalidSettingsThrow) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
+  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  PreflightSettings s;
+  s.sample_period = 0.0;
+  EXPECT_THROW(preflight(robot, reference, {}, s), ArgumentError);
+  s = {};
+  s.min_cos_pitch = std::nan("");
+  EXPECT_THROW(preflight(robot, reference, {}, s), ArgumentError);
+  s = {};
+  s.max_samples = 1;
+  EXPECT_THROW(preflight(robot, reference, {}, s), ArgumentError);
+}
+
+}  // namespace
+}  // namespace cdpr::sim
