@@ -4,7 +4,14 @@
 #include <string>
 #include <vector>
 
+namespace cdpr::sim {
+struct SimulationProgress;
+}
+
 namespace cdpr::cli {
+
+//! Prints a progress line to stderr, only once a run has taken more than 2 s of wall time.
+void print_progress(const sim::SimulationProgress& progress);
 
 struct InspectArgs {
   std::string robot;

@@ -79,7 +79,7 @@ int run_compare(const CompareArgs& args) {
   for (const std::string& name : names) {
     if (!args.quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
     io::RunOptions options;
-    options.progress = !args.quiet;
+    if (!args.quiet) options.on_progress = print_progress;
     runs.push_back(io::run_scenario(scenario, name, options));
     io::write_run((fs::path(args.out) / name).string(), runs.back());
     if (runs.back().result.status != sim::SimulationStatus::completed) {

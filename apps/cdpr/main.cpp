@@ -4,7 +4,15 @@
 #include <exception>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/sim/simulation.hpp"
 #include "commands.hpp"
+
+void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
+  if (p.wall_seconds < 2.0) return;  // short runs would only add noise
+  std::fprintf(stderr, "[cdpr] %.*s: %3.0f %% (t = %.2f of %.2f s, %.1f s wall)\n",
+               static_cast<int>(p.controller.size()), p.controller.data(), 100.0 * p.fraction, p.time,
+               p.duration, p.wall_seconds);
+}
 
 int main(int argc, char** argv) {
   using namespace cdpr::cli;

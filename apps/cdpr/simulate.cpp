@@ -48,9 +48,12 @@ int run_simulate(const SimulateArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
+  // Results of an earlier run must not pass for this one's if this one fails or is killed.
+  for (const char* stale : {"timeseries.csv", "metrics.json"})
+    std::filesystem::remove(std::filesystem::path(args.out) / stale, ec);
 
   io::RunOptions options;
-  options.progress = !args.quiet;
+  if (!args.quiet) options.on_progress = print_progress;
   std::unique_ptr<io::QpDumpWriter> dump;
   if (!args.dump_qp.empty()) {
     dump = std::make_unique<io::QpDumpWriter>(args.dump_qp);

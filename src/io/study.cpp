@@ -42,7 +42,7 @@ RunOutput run_scenario(const Scenario& scenario, const std::string& controller_n
   std::unique_ptr<control::Controller> controller = make_controller(scenario, controller_name);
   const trajectory::LineTrajectory reference(scenario.trajectory);
   sim::SimulationConfig config = scenario.simulation;
-  config.progress = options.progress;
+  config.on_progress = options.on_progress;
   RunOutput out;
   out.controller = controller_name;
   auto* mpc = dynamic_cast<control::MpcController*>(controller.get());

@@ -44,6 +44,10 @@ void validate(const RobotDescription& d) {
   if (!std::isfinite(d.mass) || d.mass <= 0.0)
     throw InputError("platform.mass", format_number(d.mass), "a finite number > 0 (kg)");
   check_finite_vector(d.com_platform, "platform.com");
+  // The dynamics use m·g and m·|c|²: both must be representable, not only m.
+  if (!std::isfinite(d.mass * d.gravity) || !std::isfinite(d.mass * d.com_platform.squaredNorm()))
+    throw InputError("platform.mass", format_number(d.mass),
+                     "a mass whose weight m*g and moment m*|com|^2 are finite (kg)");
 
   const Matrix3& inertia = d.inertia_com_platform;
   if (!inertia.allFinite())

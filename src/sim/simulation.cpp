@@ -1,9 +1,7 @@
 #include "cdpr/sim/simulation.hpp"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
-#include <iostream>
 #include <sstream>
 
 #include "cdpr/core/error.hpp"
@@ -148,19 +146,16 @@ SimulationResult simulate(const model::RobotModel& model, const trajectory::Traj
       break;
     }
 
-    if (config.progress && last_sample > 0) {
-      const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    if (config.on_progress && last_sample > 0) {
       const long long decile_sample = (last_sample * next_progress_decile) / 10;
       if (k + 1 >= decile_sample && next_progress_decile <= 10) {
-        // Only long runs report; short ones would just add noise.
-        if (wall > 2.0)
-        if (wall > 2.0) {
-          char line[160];
-          std::snprintf(line, sizeof line, "[cdpr] %.*s: %3d %% (t = %.2f of %.2f s, %.1f s wall)\n",
-                        static_cast<int>(controller.name().size()), controller.name().data(),
-                        next_progress_decile * 10, t + period, duration, wall);
-          std::cerr << line;
-        }
+        SimulationProgress progress;
+        progress.controller = controller.name();
+        progress.fraction = 0.1 * next_progress_decile;
+        progress.time = t + period;
+        progress.duration = duration;
+        progress.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+        config.on_progress(progress);
         ++next_progress_decile;
       }
     }

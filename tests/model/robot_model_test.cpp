@@ -64,6 +64,8 @@ TEST(RobotModel, RejectsBadScalars) {
   expect_rejected([](RobotDescription& d) { d.mass = -3.0; }, "platform.mass", "-3");
   expect_rejected([](RobotDescription& d) { d.mass = kInf; }, "platform.mass");
   expect_rejected([](RobotDescription& d) { d.com_platform.y() = kNaN; }, "platform.com");
+  // Finite mass whose weight overflows: the dynamics would produce inf.
+  expect_rejected([](RobotDescription& d) { d.mass = 1e308; }, "platform.mass", "m*g");
 }
 
 TEST(RobotModel, RejectsBadInertia) {

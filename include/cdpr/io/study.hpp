@@ -11,7 +11,7 @@
 namespace cdpr::io {
 
 struct RunOptions {
-  bool progress = false;  //!< progress lines on stderr
+  std::function<void(const sim::SimulationProgress&)> on_progress;  //!< see SimulationConfig
   //! Called after every MPC step with (t, problem, result) when the controller is the MPC
   //! (the QP dump uses it). Empty: not called.
   std::function<void(double, const qp::Problem&, const qp::Result&)> on_mpc_qp;

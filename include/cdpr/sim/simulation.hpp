@@ -5,7 +5,9 @@
 //! One control tick k (t_k = k·T):  measure the plant state → controller.step(t_k) → tensions held
 //! over [t_k, t_k + T) (zero-order hold) → the plant integrates eq. (1) with RK4 in `substeps`
 //! equal steps, disturbance wrenches evaluated at each sub-step's midpoint and held over it.
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cdpr/control/controller.hpp"
@@ -30,7 +32,18 @@ struct SimulationConfig {
   //! finite.
   double divergence_translation = 1.0;
   double divergence_rotation = 1.0;
-  bool progress = false;  //!< print a progress line to stderr on long runs
+  //! Called after each tenth of the run (the library never prints; the CLI shows these on long
+  //! runs). Empty: not called.
+  std::function<void(const struct SimulationProgress&)> on_progress;
+};
+
+//! Where a run is, for progress reports.
+struct SimulationProgress {
+  std::string_view controller;
+  double fraction = 0.0;      //!< of the samples done, 0.1 … 1
+  double time = 0.0;          //!< simulated time reached, s
+  double duration = 0.0;      //!< simulated time in all, s
+  double wall_seconds = 0.0;  //!< since the loop started
 };
 
 enum class SimulationStatus {
