@@ -1,56 +1,271 @@
-// MPC step costs on the paper scenario: building the QP (model, prediction, H, g) and solving it
-// cold, warm, and with the tensions scaled to kN (the scaling question of docs/mpc.md).
+// MPC step costs on recorded states of the paper scenario (docs/performance.md).
+//
+// The closed loop (stand-in robot, Δt = 1 ms, N = 20, sim::simulate with 10 RK4 sub-steps) is
+// run once and its measured states recorded; every benchmark iteration replays them through a
+// fresh MpcController (reset, then step on each recorded state, in order, so that the hot start
+// sees what it sees in the loop) and times each step. Steps 2.0–2.4 s (the gust and what follows)
+// are the "disturbance" phase, all others "calm". Counters: median, p99 (nearest rank) and max
+// per step in µs, mean and max QP iterations. Scenarios: the paper's gust (55, 55, 550 N for
+// 0.1 s) and a 10× stronger one for 0.2 s where tension and rate limits bind.
+//
+// Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
+// QP solve alone on recorded QPs, and scaling with N ∈ {10, 20, 30, 50} and m ∈ {6, 8, 12}.
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <vector>
 
 #include "../tests/control/mpc_test_support.hpp"
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
+#include "cdpr/sim/simulation.hpp"
+#include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
 namespace {
 
 using namespace cdpr;
+using clock_type = std::chrono::steady_clock;
 
-struct Fixture {
-  std::shared_ptr<const model::RobotModel> robot = test::standin_robot();
-  trajectory::LineTrajectory ref{test::paper_trajectory()};
-  control::MpcController mpc{robot, control::MpcSettings{}, 1e-3};
-  control::PlatformState state;
-  qp::Problem problem;  //!< the QP at the state below
-  qp::ActiveSet warm;   //!< the active set of the step before
+constexpr double kPeriod = 1e-3;
+constexpr double kGustStart = 2.0, kDisturbanceEnd = 2.4;
 
-  //! Runs the MPC on the linear model up to t_stop, pushing the platform at t_push.
-  explicit Fixture(double t_stop, double offset_z) {
-    state = test::state_at(ref.sample(0.0).pose, TwistVector::Zero());
-    mpc.reset(0.0, state, ref);
-    VectorX tau;
-    control::ControlDiagnostics d;
-    test::RigidState plant{state.pose.position_world, state.pose.rotation, state.twist};
-    qp::DenseSolver probe(160, 160, 0);
-    qp::Result r;
-    for (double t = 0.0; t < t_stop; t += 1e-3) {
-      state = test::to_platform_state(plant);
-      mpc.step(t, state, ref, tau, d);
-      test::rk4_step(*robot, plant, tau, Vector6::Zero(), 1e-3);
-    }
-    probe.solve(mpc.last_problem(), r);
-    warm = probe.active_set();
-    plant.position.z() -= offset_z;  // a push: many constraints become active
-    state = test::to_platform_state(plant);
-    mpc.step(t_stop, state, ref, tau, d);
-    problem = mpc.last_problem();
-  }
+struct Stats {
+  double median = 0, p99 = 0, max = 0;
 };
 
+Stats statistics(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  s.p99 =
+      v[std::min(n - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1)];
+  s.max = v.back();
+  return s;
+}
+
+void report(benchmark::State& st, const std::vector<double>& us, const std::string& prefix = "") {
+  const Stats s = statistics(us);
+  st.counters[prefix + "median_us"] = s.median;
+  st.counters[prefix + "p99_us"] = s.p99;
+  st.counters[prefix + "max_us"] = s.max;
+  st.counters[prefix + "steps"] = static_cast<double>(us.size());
+}
+
+//! Records (t, state) of every control step of a closed loop.
+class Recorder final : public control::Controller {
+ public:
+  explicit Recorder(control::MpcController& mpc) : mpc_(mpc) {}
+  std::string_view name() const override { return "recorder"; }
+  void reset(double t0, const control::PlatformState& s, const trajectory::Trajectory& r) override {
+    mpc_.reset(t0, s, r);
+    initial = s;
+  }
+  void step(double t, const control::PlatformState& s, const trajectory::Trajectory& r,
+            VectorX& tau, control::ControlDiagnostics& d) override {
+    times.push_back(t);
+    states.push_back(s);
+    mpc_.step(t, s, r, tau, d);
+  }
+  std::vector<double> times;
+  std::vector<control::PlatformState> states;
+  control::PlatformState initial;
+
+ private:
+  control::MpcController& mpc_;
+};
+
+struct Recording {
+  std::shared_ptr<const model::RobotModel> robot;
+  trajectory::LineTrajectory ref{test::paper_trajectory()};
+  std::vector<double> times;
+  std::vector<control::PlatformState> states;
+  control::PlatformState initial;
+};
+
+//! The closed loop of the scenario with gust scale `gust` (1: the paper's), recorded.
+const Recording& recording(int gust, std::shared_ptr<const model::RobotModel> robot = nullptr,
+                           int horizon = 20, double duration = -1.0, double gust_start = kGustStart,
+                           bool cache = true) {
+  static Recording cached[2];
+  const int slot = gust == 1 ? 0 : 1;
+  if (cache && !cached[slot].times.empty()) return cached[slot];
+  static Recording scratch;
+  Recording& rec = cache ? cached[slot] : scratch;
+  rec = Recording{};
+  rec.robot = robot ? robot : test::standin_robot();
+  control::MpcSettings settings;
+  settings.horizon = horizon;
+  control::MpcController mpc(rec.robot, settings, kPeriod);
+  Recorder recorder(mpc);
+  sim::SimulationConfig config;
+  config.control_period = kPeriod;
+  config.substeps = 10;
+  config.duration = duration;
+  const double scale = gust;
+  config.disturbances.push_back(
+      {gust_start, gust == 1 ? 0.1 : 0.2, scale * (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  sim::simulate(*rec.robot, rec.ref, recorder, config);
+  rec.times = std::move(recorder.times);
+  rec.states = std::move(recorder.states);
+  rec.initial = recorder.initial;
+  return rec;
+}
+
+//! CPU time of this thread, µs: unlike wall time it does not count the time the (shared, 2-core)
+//! machine ran something else, so the two together tell preemption from work.
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Replay {
+  std::vector<double> calm_us, disturbance_us, all_us;
+  std::vector<double> calm_cpu_us, disturbance_cpu_us, all_cpu_us;
+  double iterations_sum = 0;
+  int iterations_max = 0, unsolved = 0;
+  double kkt_max = 0;
+};
+
+//! Replays the recording through a fresh controller, timing every step (its wall time, the
+//! whole of step(): linearise, build, solve, apply).
+Replay replay(const Recording& rec, const control::MpcSettings& settings, double from = -1.0,
+              double to = 1e9) {
+  control::MpcController mpc(rec.robot, settings, kPeriod);
+  Replay out;
+  out.all_us.reserve(rec.times.size());
+  VectorX tau(rec.robot->num_cables());
+  control::ControlDiagnostics d;
+  mpc.reset(0.0, rec.initial, rec.ref);
+  for (std::size_t k = 0; k < rec.times.size(); ++k) {
+    const double t = rec.times[k];
+    if (t > to) break;
+    const double cpu_start = thread_cpu_us();
+    const auto start = clock_type::now();
+    mpc.step(t, rec.states[k], rec.ref, tau, d);
+    const double us = std::chrono::duration<double, std::micro>(clock_type::now() - start).count();
+    const double cpu = thread_cpu_us() - cpu_start;
+    if (t < from) continue;
+    const bool gust = t >= kGustStart && t < kDisturbanceEnd;
+    out.all_us.push_back(us);
+    out.all_cpu_us.push_back(cpu);
+    (gust ? out.disturbance_us : out.calm_us).push_back(us);
+    (gust ? out.disturbance_cpu_us : out.calm_cpu_us).push_back(cpu);
+    out.iterations_sum += d.qp_iterations;
+    out.iterations_max = std::max(out.iterations_max, d.qp_iterations);
+    if (d.qp_status != qp::Status::solved) ++out.unsolved;
+    out.kkt_max = std::max(out.kkt_max, d.kkt_residual);
+  }
+  return out;
+}
+
+void replay_benchmark(benchmark::State& st, int gust, control::MpcQpSolver solver) {
+  const Recording& rec = recording(gust);
+  control::MpcSettings settings;
+  settings.solver = solver;
+  Replay last;
+  for (auto _ : st) {
+    last = replay(rec, settings);
+    benchmark::DoNotOptimize(last.all_us.data());
+  }
+  report(st, last.calm_us, "calm_");
+  report(st, last.disturbance_us, "dist_");
+  report(st, last.calm_cpu_us, "calm_cpu_");
+  report(st, last.disturbance_cpu_us, "dist_cpu_");
+  st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
+  st.counters["iter_max"] = last.iterations_max;
+  st.counters["unsolved"] = last.unsolved;
+  st.counters["kkt_max"] = last.kkt_max;
+}
+
+void BM_MpcStepPaper(benchmark::State& st) {
+  replay_benchmark(st, 1, control::MpcQpSolver::rate_limited);
+}
+void BM_MpcStepStrongGust(benchmark::State& st) {
+  replay_benchmark(st, 10, control::MpcQpSolver::rate_limited);
+}
+void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
+  replay_benchmark(st, 1, control::MpcQpSolver::dense);
+}
+BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcStepPaperDenseSolver)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window).
+void BM_MpcStep400AroundGust(benchmark::State& st) {
+  const Recording& rec = recording(static_cast<int>(st.range(0)));
+  Replay last;
+  for (auto _ : st) last = replay(rec, control::MpcSettings{}, 1.9, 2.2995);
+  report(st, last.all_us);
+  report(st, last.all_cpu_us, "cpu_");
+  st.counters["iter_max"] = last.iterations_max;
+}
+BENCHMARK(BM_MpcStep400AroundGust)
+    ->ArgName("gust")
+    ->Arg(1)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+
+// The QP solve alone on the recorded QPs of the gust (hot-started in sequence, as in the loop).
+void BM_QpAloneOnRecordedGust(benchmark::State& st) {
+  const Recording& rec = recording(static_cast<int>(st.range(0)));
+  control::MpcController mpc(rec.robot, control::MpcSettings{}, kPeriod);
+  std::vector<qp::Problem> problems;
+  VectorX tau(8);
+  control::ControlDiagnostics d;
+  mpc.reset(0.0, rec.initial, rec.ref);
+  for (std::size_t k = 0; k < rec.times.size() && rec.times[k] < 2.3; ++k) {
+    mpc.step(rec.times[k], rec.states[k], rec.ref, tau, d);
+    if (rec.times[k] >= 1.9) problems.push_back(mpc.last_problem());
+  }
+  qp::RateLimitedSolver solver(20, 8);
+  qp::Result r;
+  std::vector<double> us;
+  std::vector<int> histogram(8, 0);
+  double iterations = 0;
+  for (auto _ : st) {
+    us.clear();
+    iterations = 0;
+    std::fill(histogram.begin(), histogram.end(), 0);
+    solver.solve(problems.front(), r);
+    for (const qp::Problem& p : problems) {
+      const auto start = clock_type::now();
+      solver.solve_shifted(p, r, 0);
+      us.push_back(std::chrono::duration<double, std::micro>(clock_type::now() - start).count());
+      iterations += r.iterations;
+      ++histogram[static_cast<std::size_t>(std::min(r.iterations, 7))];
+    }
+  }
+  report(st, us);
+  st.counters["iter_mean"] = iterations / static_cast<double>(problems.size());
+  for (std::size_t i = 0; i < histogram.size(); ++i)
+    st.counters["iter" + std::to_string(i) + (i == 7 ? "+" : "")] = histogram[i];
+}
+BENCHMARK(BM_QpAloneOnRecordedGust)
+    ->ArgName("gust")
+    ->Arg(1)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+
+// Condensing: model, prediction, H and g at one state (what MpcController::step builds).
 void BM_MpcBuild(benchmark::State& st) {
+  const int N = static_cast<int>(st.range(0));
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());
-  control::Discretizer discretizer(*robot, 1e-3);
+  control::Discretizer discretizer(*robot, kPeriod);
   control::DiscreteModel dm = discretizer.make_model();
-  control::CondensedPrediction prediction(8, 20);
-  MatrixX H(160, 160);
-  VectorX g(160), free(240), residual(240);
+  control::CondensedPrediction prediction(8, N);
+  MatrixX H(8 * N, 8 * N);
+  VectorX g(8 * N), free(12 * N), residual(12 * N);
   control::MpcState weights;
   weights << Vector6::Constant(6e9), Vector6::Constant(1e-2);
   const control::PlatformState s = test::state_at(ref.sample(1.0).pose, ref.sample(1.0).velocity);
@@ -65,45 +280,89 @@ void BM_MpcBuild(benchmark::State& st) {
     benchmark::DoNotOptimize(g.data());
   }
 }
-BENCHMARK(BM_MpcBuild)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MpcBuild)
+    ->ArgName("N")
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(30)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
 
-void solve(benchmark::State& st, double offset_z, bool warm, double scale) {
-  Fixture f(1.0, offset_z);
-  qp::Problem p = f.problem;
-  // Variables in units of `scale` N: H·s², g·s, bounds/s.
-  p.H *= scale * scale;
-  p.g *= scale;
-  p.lb /= scale;
-  p.ub /= scale;
-  p.lA /= scale;
-  p.uA /= scale;
-  qp::DenseSolver solver(160, 160, 0);
-  qp::Result r;
+// Model evaluation: the discrete model (cable state, dynamics, M⁻¹) at one state.
+void BM_MpcDiscretize(benchmark::State& st) {
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  control::Discretizer discretizer(*robot, kPeriod);
+  control::DiscreteModel dm = discretizer.make_model();
+  const control::PlatformState s = test::state_at(ref.sample(2.0).pose, ref.sample(2.0).velocity);
   for (auto _ : st) {
-    if (warm)
-      solver.solve(p, f.warm, r);
-    else
-      solver.solve(p, r);
-    benchmark::DoNotOptimize(r.x.data());
+    discretizer.discretize(s, dm);
+    benchmark::DoNotOptimize(dm.B.data());
   }
-  st.counters["iterations"] = r.iterations;
-  st.counters["kkt"] = r.kkt.max_relative();
-  st.counters["solved"] = r.solved() ? 1 : 0;
-  st.counters["tau0_N"] = r.x[0] * scale;
+}
+BENCHMARK(BM_MpcDiscretize)->Unit(benchmark::kMicrosecond);
+
+// Tension distribution (the MPC's start-up tension; the other controllers' every step).
+void BM_TensionDistribution(benchmark::State& st) {
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  tension::TensionDistributor distributor(*robot);
+  const model::CableState cables =
+      model::cable_state(*robot, model::PlatformPose::from_vector(ref.sample(2.0).pose));
+  model::DynamicsTerms terms;
+  model::compute_mass_and_gravity(*robot, model::PlatformPose::from_vector(ref.sample(2.0).pose),
+                                  terms);
+  VectorX tau(8);
+  for (auto _ : st) {
+    distributor.solve(cables.wrench_matrix, -terms.gravity_wrench, tau);
+    benchmark::DoNotOptimize(tau.data());
+  }
+}
+BENCHMARK(BM_TensionDistribution)->Unit(benchmark::kMicrosecond);
+
+//! The stand-in robot with m cables: the first m of its 8 (m ≤ 8) or the 8 plus copies of the
+//! first ones with anchors moved 1 m along x and attachments halved in x (m > 8), so the QP has
+//! m·N variables.
+std::shared_ptr<const model::RobotModel> robot_with(int m) {
+  model::RobotDescription d = test::standin_description();
+  if (m < 8) {
+    // Keep a spread set: drop lower cables first (the upper ones hold the weight).
+    std::vector<model::CableDescription> kept(d.cables.begin(), d.cables.begin() + 4);
+    for (int i = 4; i < m; ++i) kept.push_back(d.cables[static_cast<std::size_t>(i)]);
+    d.cables = kept;
+  }
+  for (int i = 8; i < m; ++i) {
+    model::CableDescription c = d.cables[static_cast<std::size_t>(i - 8)];
+    c.anchor_world.x() += i % 2 ? -1.0 : 1.0;
+    c.attachment_platform.x() *= 0.5;  // distinct attachment points (the model requires them)
+    d.cables.push_back(c);
+  }
+  return std::make_shared<const model::RobotModel>(d);
 }
 
-void BM_SolveCalmCold(benchmark::State& st) { solve(st, 0.0, false, 1.0); }
-void BM_SolveCalmWarm(benchmark::State& st) { solve(st, 0.0, true, 1.0); }
-void BM_SolveCalmColdKiloNewton(benchmark::State& st) { solve(st, 0.0, false, 1e3); }
-void BM_SolvePushCold(benchmark::State& st) { solve(st, 0.01, false, 1.0); }
-void BM_SolvePushWarm(benchmark::State& st) { solve(st, 0.01, true, 1.0); }
-void BM_SolvePushColdKiloNewton(benchmark::State& st) { solve(st, 0.01, false, 1e3); }
-BENCHMARK(BM_SolveCalmCold)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolveCalmWarm)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolveCalmColdKiloNewton)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolvePushCold)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolvePushWarm)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SolvePushColdKiloNewton)->Unit(benchmark::kMicrosecond);
+// Scaling: 400 steps of a closed loop with the paper's gust at 0.1 s (0.0–0.4 s), per N and m.
+void BM_MpcScaling(benchmark::State& st) {
+  const int N = static_cast<int>(st.range(0)), m = static_cast<int>(st.range(1));
+  const Recording& rec = recording(1, robot_with(m), N, 0.3995, 0.1, false);
+  control::MpcSettings settings;
+  settings.horizon = N;
+  Replay last;
+  for (auto _ : st) last = replay(rec, settings);
+  report(st, last.all_us);
+  report(st, last.all_cpu_us, "cpu_");
+  st.counters["iter_max"] = last.iterations_max;
+  st.counters["unsolved"] = last.unsolved;
+}
+BENCHMARK(BM_MpcScaling)
+    ->ArgNames({"N", "m"})
+    ->Args({10, 8})
+    ->Args({20, 8})
+    ->Args({30, 8})
+    ->Args({50, 8})
+    ->Args({20, 6})
+    ->Args({20, 12})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 

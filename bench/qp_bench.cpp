@@ -1,11 +1,14 @@
 // Time per solve of cdpr's dense QP solver on the problems the controller solves:
 //   - the n = 160 condensed MPC QP (8 tensions × horizon 20, 320 bounds, 160 rate rows) right
 //     after a disturbance, cold and warm-started from the active set of the previous step;
+//   - the same with qp::RateLimitedSolver (the MPC's default): cold, and hot-started from the
+//     previous step's answer (BM_RateLimited160*);
 //   - the n = 8 tension distribution QP (H = I, 6 equalities, bounds) and its fallback.
 #include <benchmark/benchmark.h>
 
 #include "../tests/qp/qp_problems.hpp"
 #include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
 
 namespace {
 
@@ -74,6 +77,56 @@ void BM_Mpc160Step(benchmark::State& state) {
 }
 BENCHMARK(BM_Mpc160Step)
     ->ArgNames({"step", "warm"})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_RateLimited160Cold(benchmark::State& state) {
+  const test::MpcLikeQp mpc = test::mpc_like_qp(static_cast<unsigned>(state.range(0)));
+  RateLimitedSolver solver(20, 8);
+  Result res;
+  for (auto _ : state) {
+    solver.solve(mpc.problem, res);
+    benchmark::DoNotOptimize(res.x.data());
+  }
+  report(state, res, solver.active_set().size());
+  state.counters["kkt"] = res.kkt.max_relative();
+}
+BENCHMARK(BM_RateLimited160Cold)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// Step `step` of the receding-horizon sequence, hot-started from step − 1's answer (shifted by
+// `shift` stages) as the MPC does; each benchmark iteration restores that starting answer.
+void BM_RateLimited160Step(benchmark::State& state) {
+  const int steps = static_cast<int>(state.range(0));
+  const int shift = static_cast<int>(state.range(1));
+  test::MpcLikeQp mpc = test::mpc_like_qp(11);
+  RateLimitedSolver solver(20, 8);
+  Result res;
+  cdpr::VectorX previous;
+  ActiveSet previous_set;
+  for (int k = 0; k < steps; ++k) {
+    solver.solve_shifted(mpc.problem, res, shift);
+    previous = res.x;
+    previous_set = solver.active_set();
+    test::advance_mpc(mpc, res.x);
+  }
+  if (shift == 1) {  // the textbook shift: stage k+1 → k, the last stage repeated
+    const cdpr::VectorX x = previous;
+    const ActiveSet w = previous_set;
+    previous.head(152) = x.tail(152);
+    previous_set.bounds.head(152) = w.bounds.tail(152);
+    previous_set.rows.head(152) = w.rows.tail(152);
+  }
+  for (auto _ : state) {
+    solver.solve(mpc.problem, previous, previous_set, res);
+    benchmark::DoNotOptimize(res.x.data());
+  }
+  report(state, res, solver.active_set().size());
+}
+BENCHMARK(BM_RateLimited160Step)
+    ->ArgNames({"step", "shift"})
     ->Args({1, 0})
     ->Args({1, 1})
     ->Args({10, 0})

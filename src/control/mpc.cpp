@@ -9,6 +9,7 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
 namespace cdpr::control {
@@ -21,6 +22,8 @@ std::string_view to_string(MpcTensionSource source) {
       return "previous_plan";
     case MpcTensionSource::projected_iterate:
       return "projected_iterate";
+    case MpcTensionSource::feasible_iterate:
+      return "feasible_iterate";
   }
   return "unknown";
 }
@@ -30,6 +33,8 @@ namespace {
 void validate(const MpcSettings& s, double control_period) {
   const auto fail = [](const std::string& what) { throw ArgumentError("MpcSettings: " + what); };
   if (s.horizon < 1) fail("horizon must be >= 1, got " + std::to_string(s.horizon));
+  if (s.warm_start_shift < 0 || s.warm_start_shift >= s.horizon)
+    fail("warm_start_shift must be in [0, horizon), got " + std::to_string(s.warm_start_shift));
   if (!s.weight_pose.allFinite() || (s.weight_pose.array() < 0.0).any())
     fail("weight_pose must be finite and >= 0");
   if (!s.weight_velocity.allFinite() || (s.weight_velocity.array() < 0.0).any())
@@ -64,6 +69,7 @@ struct MpcController::Impl {
         discrete(discretizer.make_model()),
         prediction(m, horizon),
         solver(n, n, 0, settings.qp),
+        rate_solver(horizon, m, settings.qp),
         distributor(*model) {
     stage_weights << settings.weight_pose, settings.weight_velocity;
     problem = qp::Problem::zeros(n, n, 0);
@@ -159,6 +165,7 @@ struct MpcController::Impl {
   DiscreteModel discrete;
   CondensedPrediction prediction;
   qp::DenseSolver solver;
+  qp::RateLimitedSolver rate_solver;
   tension::TensionDistributor distributor;
   qp::Problem problem;
   qp::Result result;
@@ -200,7 +207,9 @@ void MpcController::reset(double /*t0*/, const PlatformState& state,
   s.guess.bounds.setZero();
   s.guess.rows.setZero();
   s.result = qp::Result{};
-  s.result.x.setZero(s.n);
+  s.result.x.setZero(s.n);  // sized here so that the first step after reset allocates nothing
+  s.result.y_bounds.setZero(s.n);
+  s.result.y_rows.setZero(s.n);
   s.timing = {};
 }
 
@@ -220,21 +229,32 @@ void MpcController::step(double t, const PlatformState& state,
   const auto t_start = clock::now();
   s.build(t, state, reference);
   const auto t_built = clock::now();
-  if (s.have_guess)
+  if (s.settings.solver == MpcQpSolver::rate_limited) {
+    // Hot start: the last plan shifted by one stage with its working set (the solver keeps both).
+    if (s.have_guess)
+      s.rate_solver.solve_shifted(s.problem, s.result, s.settings.warm_start_shift);
+    else
+      s.rate_solver.solve(s.problem, s.result);
+  } else if (s.have_guess) {
     s.solver.solve(s.problem, s.guess, s.result);
-  else
+  } else {
     s.solver.solve(s.problem, s.result);
+  }
   const auto t_solved = clock::now();
   s.timing.build_us = microseconds(t_start, t_built);
   s.timing.solve_us = microseconds(t_built, t_solved);
 
   const bool solved = s.result.status == qp::Status::solved && s.result.x.allFinite();
-  if (solved) {
-    s.source = MpcTensionSource::qp_solution;
+  // The primal solver's iterate is feasible at every iteration and its cost never above that of
+  // the shifted last plan it started from: at the iteration cap it is the better answer.
+  const bool early_exit = s.settings.solver == MpcQpSolver::rate_limited &&
+                          s.result.status == qp::Status::iteration_limit && s.result.x.allFinite();
+  if (solved || early_exit) {
+    s.source = solved ? MpcTensionSource::qp_solution : MpcTensionSource::feasible_iterate;
     s.applied = s.result.x.head(s.m);
     s.plan = s.result.x;
     s.plan_next = 1;
-    s.shift_guess(s.solver.active_set());
+    if (s.settings.solver == MpcQpSolver::dense) s.shift_guess(s.solver.active_set());
     s.have_guess = true;
   } else {
     if (s.plan_next >= 1 && s.plan_next < s.horizon) {

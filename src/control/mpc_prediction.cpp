@@ -67,7 +67,8 @@ CondensedPrediction::CondensedPrediction(int num_inputs, int horizon)
   model_.B = MpcInputMatrix::Zero(kMpcStateSize, num_inputs);
   markov_.assign(static_cast<std::size_t>(horizon),
                  MpcInputMatrix::Zero(kMpcStateSize, num_inputs));
-  weighted_ = markov_;
+  markov_all_ = MpcInputMatrix::Zero(kMpcStateSize, num_inputs * horizon);
+  weighted_all_ = markov_all_;
   block_sum_ = MatrixX::Zero(num_inputs, num_inputs);
 }
 
@@ -79,8 +80,14 @@ void CondensedPrediction::update(const DiscreteModel& model) {
   model_.B = model.B;
   model_.v = model.v;
   model_.euler_singular = model.euler_singular;
-  markov_[0] = model.B;
-  for (std::size_t k = 1; k < markov_.size(); ++k) markov_[k].noalias() = model_.A * markov_[k - 1];
+  // Coefficient-based (lazy) products: at 12×12 by 12×m Eigen's blocked GEMM costs more in
+  // set-up than in flops.
+  const int m = num_inputs_;
+  markov_all_.leftCols(m) = model.B;
+  for (int k = 1; k < horizon_; ++k)
+    markov_all_.middleCols(k * m, m) = model_.A.lazyProduct(markov_all_.middleCols((k - 1) * m, m));
+  for (int k = 0; k < horizon_; ++k)
+    markov_[static_cast<std::size_t>(k)] = markov_all_.middleCols(k * m, m);
 }
 
 void CondensedPrediction::free_response(const MpcState& y0, VectorX& out) const {
@@ -103,21 +110,24 @@ void CondensedPrediction::forced_response(const VectorX& inputs, VectorX& out) c
 void CondensedPrediction::hessian(const MpcState& stage_weights, double input_weight,
                                   MatrixX& hessian) {
   const int m = num_inputs_, n = horizon_;
-  for (int k = 0; k < n; ++k)
-    weighted_[static_cast<std::size_t>(k)].noalias() =
-        stage_weights.asDiagonal() * markov_[static_cast<std::size_t>(k)];
+  // The factor 2 of H = 2·(EᵀK_Y·E + K_U) is folded into the weighted blocks.
+  weighted_all_ = (2.0 * stage_weights).asDiagonal() * markov_all_;
   // Block (j, l), j ≤ l, of EᵀK_Y·E is Σ_{i=l}^{N−1} P_{i−j}ᵀ·K·P_{i−l}. With d = l − j and
   // s = i − l it is S(d, N−1−l), S(d, L) = Σ_{s=0}^{L} P_{s+d}ᵀ·K·P_s: for each diagonal d a
   // running sum over s gives every block of that diagonal, O(N²) m×12×m products in all.
+  // Lazy (coefficient-based) products on the side-by-side blocks: small m×12×m products gain
+  // nothing from GEMM blocking (measured, N = 20, m = 8, AVX-512: this 32 µs for the whole
+  // build; one (N·m)×12×(N·m) GEMM of all pairs instead, twice the flops, 44 µs).
   for (int d = 0; d < n; ++d) {
     block_sum_.setZero();
     for (int s = 0; s + d < n; ++s) {
-      block_sum_.noalias() += markov_[static_cast<std::size_t>(s + d)].transpose() *
-                              weighted_[static_cast<std::size_t>(s)];
+      block_sum_.noalias() += markov_all_.middleCols((s + d) * m, m)
+                                  .transpose()
+                                  .lazyProduct(weighted_all_.middleCols(s * m, m));
       const int l = n - 1 - s, j = l - d;
-      hessian.block(j * m, l * m, m, m) = 2.0 * block_sum_;
+      hessian.block(j * m, l * m, m, m) = block_sum_;
       if (d > 0) {
-        hessian.block(l * m, j * m, m, m) = 2.0 * block_sum_.transpose();
+        hessian.block(l * m, j * m, m, m) = block_sum_.transpose();
       } else {
         // Diagonal blocks: PᵀKP rounds differently above and below; mirror the upper triangle
         // so that H is exactly symmetric (the QP dump and the Cholesky see one matrix).

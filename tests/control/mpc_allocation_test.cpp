@@ -10,6 +10,7 @@
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
 #include "control/mpc_test_support.hpp"
 
 namespace {
@@ -107,6 +108,41 @@ TEST(MpcAllocation, TheQpSolveAllocatesNothing) {
   EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "qp::DenseSolver::solve";
   EXPECT_EQ(allocations_in([&] { solver.solve(problem, guess, result); }), 0)
       << "qp::DenseSolver::solve (warm)";
+}
+
+TEST(MpcAllocation, TheRateLimitedSolveAllocatesNothing) {
+  // The default solver of step(), alone: cold, hot (shifted), from a guess, at the iteration
+  // cap, and on an infeasible problem. (This program is the one that counts malloc, so the QP
+  // layer's solver is checked here too.)
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  MpcController mpc(robot, MpcSettings{}, 1e-3);
+  PoseVector pose = ref.sample(1.0).pose;
+  pose[2] -= 0.01;  // off the reference: bounds and rate rows bind
+  const PlatformState s = test::state_at(pose, TwistVector::Zero());
+  mpc.reset(1.0, s, ref);
+  VectorX tau(8);
+  ControlDiagnostics diag;
+  mpc.step(1.0, s, ref, tau, diag);
+  const qp::Problem problem = mpc.last_problem();
+  qp::RateLimitedSolver solver(20, 8);
+  qp::Result result;
+  solver.solve(problem, result);
+  ASSERT_EQ(result.status, qp::Status::solved);
+  ASSERT_GT(result.iterations, 3);
+  const qp::ActiveSet guess = solver.active_set();
+  const VectorX x = result.x;
+  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "cold";
+  EXPECT_EQ(allocations_in([&] { solver.solve_shifted(problem, result); }), 0) << "shifted";
+  EXPECT_EQ(allocations_in([&] { solver.solve(problem, x, guess, result); }), 0) << "guess";
+  solver.settings().max_iterations = 2;
+  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "capped";
+  EXPECT_EQ(result.status, qp::Status::iteration_limit);
+  qp::Problem infeasible = problem;
+  infeasible.lA(0) = 20000.0;
+  infeasible.uA(0) = 20001.0;
+  EXPECT_EQ(allocations_in([&] { solver.solve(infeasible, result); }), 0) << "infeasible";
+  EXPECT_EQ(result.status, qp::Status::infeasible);
 }
 
 }  // namespace

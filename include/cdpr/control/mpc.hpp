@@ -9,12 +9,24 @@
 
 namespace cdpr::control {
 
+//! Which QP solver the MPC uses (both exact; docs/mpc.md and docs/performance.md compare them).
+enum class MpcQpSolver {
+  rate_limited,  //!< qp::RateLimitedSolver: primal active set on the bound/rate structure, hot
+                 //!< start
+  dense,         //!< qp::DenseSolver: Goldfarb–Idnani dual active set on the general form
+};
+
 struct MpcSettings {
   int horizon = 20;                                   //!< N
   Vector6 weight_pose = Vector6::Constant(6.0e9);     //!< diagonal of K_Y on pose errors
   Vector6 weight_velocity = Vector6::Constant(1e-2);  //!< diagonal of K_Y on velocity errors
   double weight_tension = 2.0e-5;                     //!< K_U = weight_tension · I
   double max_tension_rate = 8.0e5;                    //!< |τ̇_i| ≤ this, N/s
+  MpcQpSolver solver = MpcQpSolver::rate_limited;
+  //! Hot start of the rate-limited solver: the last plan and working set moved by this many
+  //! stages (docs/performance.md: the plan's tail is stationary in the horizon frame, so 0 needs
+  //! fewer working-set changes than the textbook shift by 1).
+  int warm_start_shift = 0;
   qp::Settings qp;
 };
 
@@ -23,6 +35,7 @@ enum class MpcTensionSource {
   qp_solution,        //!< first block of the solved QP
   previous_plan,      //!< QP not solved: the next tension of the last solved plan
   projected_iterate,  //!< QP not solved, no plan left: the solver's iterate, projected
+  feasible_iterate,   //!< rate-limited solver stopped at its iteration cap: its feasible iterate
 };
 
 std::string_view to_string(MpcTensionSource source);
