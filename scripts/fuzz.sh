@@ -22,6 +22,7 @@ fi
 
 echo "== configure $build ($cxx)"
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCDPR_NATIVE=OFF \
   -DCDPR_BUILD_FUZZERS=ON -DCDPR_BUILD_TESTS=OFF -DCDPR_BUILD_BENCHMARKS=OFF \
   -DCDPR_BUILD_APPS=OFF -DCDPR_WARNINGS_AS_ERRORS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"

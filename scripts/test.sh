@@ -22,8 +22,10 @@ build/examples/02_simulate_scenario scenarios/paper_disturbance.yaml smc
 rm -rf "$prefix"
 
 echo "== Sanitizer build (ASan + UBSan) and tests"
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDPR_SANITIZE=ON \
-  -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
+# Portable code paths (no -march=native) at -O1 with line tables: what ASan recommends, and
+# the build that also checks cdpr without AVX.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DCDPR_SANITIZE=ON -DCDPR_NATIVE=OFF -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow
