@@ -12,6 +12,11 @@ target_link_libraries(cdpr_test_support PUBLIC cdpr::cdpr GTest::gtest GTest::gt
 function(cdpr_add_layer_tests layer)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(CDPR_SANITIZE)
+    # The no-allocation tests count heap use by interposing malloc, which AddressSanitizer owns:
+    # they run in the Release build only.
+    list(FILTER sources EXCLUDE REGEX "(_allocation|no_allocation|allocation)_test\\.cpp$")
+  endif()
   if(NOT sources)
     return()
   endif()
