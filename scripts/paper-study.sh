@@ -9,5 +9,4 @@ bash scripts/build.sh
 for scenario in paper_disturbance paper_disturbance_strong; do
   [ -f "scenarios/$scenario.yaml" ] || continue
   build/bin/cdpr compare "scenarios/$scenario.yaml" --out "results/$scenario"
-  echo "report: results/$scenario/report.md"
 done
