@@ -37,4 +37,15 @@ bool clip_tensions(const model::RobotModel& model, VectorX& tensions) {
   return changed;
 }
 
+void distribute_wrench(const model::RobotModel& model, tension::TensionDistributor& distributor,
+                       const Matrix6X& wrench_matrix, const Vector6& wrench, VectorX& tensions,
+                       ControlDiagnostics& diagnostics) {
+  const tension::TensionResult result = distributor.solve(wrench_matrix, wrench, tensions);
+  diagnostics.tension_case = result.kind;
+  diagnostics.wrench_error_norm = result.wrench_error_norm;
+  diagnostics.qp_status = result.status;
+  diagnostics.qp_iterations = result.iterations;
+  diagnostics.clipped = clip_tensions(model, tensions);
+}
+
 }  // namespace cdpr::control

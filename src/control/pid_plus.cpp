@@ -87,13 +87,7 @@ void PidPlusController::step(double t, const PlatformState& state,
             dynamics_.coriolis_matrix * desired.velocity - dynamics_.gravity_wrench +
             cables_.wrench_matrix * joint_force_;
 
-  const tension::TensionResult result =
-      distributor_.solve(cables_.wrench_matrix, wrench_, tensions);
-  diagnostics.tension_case = result.kind;
-  diagnostics.wrench_error_norm = result.wrench_error_norm;
-  diagnostics.qp_status = result.status;
-  diagnostics.qp_iterations = result.iterations;
-  diagnostics.clipped = clip_tensions(model, tensions);
+  distribute_wrench(model, distributor_, cables_.wrench_matrix, wrench_, tensions, diagnostics);
 }
 
 }  // namespace cdpr::control

@@ -74,13 +74,7 @@ void SlidingModeController::step(double t, const PlatformState& state,
   wrench_ = dynamics_.mass_matrix * commanded_acceleration +
             dynamics_.coriolis_matrix * desired.velocity - dynamics_.gravity_wrench;
 
-  const tension::TensionResult result =
-      distributor_.solve(cables_.wrench_matrix, wrench_, tensions);
-  diagnostics.tension_case = result.kind;
-  diagnostics.wrench_error_norm = result.wrench_error_norm;
-  diagnostics.qp_status = result.status;
-  diagnostics.qp_iterations = result.iterations;
-  diagnostics.clipped = clip_tensions(model, tensions);
+  distribute_wrench(model, distributor_, cables_.wrench_matrix, wrench_, tensions, diagnostics);
 }
 
 }  // namespace cdpr::control

@@ -47,4 +47,10 @@ class Controller {
 //! Returns true if anything changed.
 bool clip_tensions(const model::RobotModel& model, VectorX& tensions);
 
+//! The last part of every wrench-based controller (PID+, SMC): the tension distribution of the
+//! wrench f at the pose whose wrench matrix is W, its diagnostics, then the safety net.
+void distribute_wrench(const model::RobotModel& model, tension::TensionDistributor& distributor,
+                       const Matrix6X& wrench_matrix, const Vector6& wrench, VectorX& tensions,
+                       ControlDiagnostics& diagnostics);
+
 }  // namespace cdpr::control
