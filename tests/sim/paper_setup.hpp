@@ -11,44 +11,13 @@
 #include "cdpr/sim/plant.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
+#include "support/standin.hpp"
 
 namespace cdpr::test {
 
-inline model::RobotDescription hephaestus_standin_description() {
-  model::RobotDescription d;
-  d.name = "hephaestus-standin";
-  d.gravity = 9.81;
-  d.mass = 1000.0;
-  d.com_platform = Vector3(0.0, 0.5, 0.0);
-  d.inertia_com_platform = Vector3(400.0, 100.0, 400.0).asDiagonal();
-  const double anchors[8][3] = {{0, -7, 13}, {4, -7, 13}, {0, 7, 13}, {4, 7, 13},
-                                {0, -7, 0},  {4, -7, 0},  {0, 7, 0},  {4, 7, 0}};
-  const double attachments[8][3] = {{-0.5, -1, -0.5}, {0.5, -1, -0.5}, {-0.5, 1, -0.5},
-                                    {0.5, 1, -0.5},   {-0.5, -1, 0.5}, {0.5, -1, 0.5},
-                                    {-0.5, 1, 0.5},   {0.5, 1, 0.5}};
-  for (int i = 0; i < 8; ++i) {
-    model::CableDescription c;
-    c.anchor_world = Vector3(anchors[i][0], anchors[i][1], anchors[i][2]);
-    c.attachment_platform = Vector3(attachments[i][0], attachments[i][1], attachments[i][2]);
-    c.tension_min = 100.0;
-    c.tension_max = 14000.0;
-    d.cables.push_back(c);
-  }
-  return d;
-}
+inline model::RobotDescription hephaestus_standin_description() { return standin_description(); }
 
-inline std::shared_ptr<const model::RobotModel> hephaestus_standin() {
-  return std::make_shared<const model::RobotModel>(hephaestus_standin_description());
-}
-
-inline trajectory::LineTrajectoryConfig paper_trajectory() {
-  trajectory::LineTrajectoryConfig c;
-  c.start << 2.0, -1.0, 4.0, 0.0, 0.0, 0.0;
-  c.goal << 2.0, 0.0, 4.5, 0.0, 0.0, 0.0;
-  c.limits = {0.3, 0.3, 1.0};
-  c.hold = 1.0;
-  return c;
-}
+inline std::shared_ptr<const model::RobotModel> hephaestus_standin() { return standin_robot(); }
 
 inline sim::SimulationConfig paper_simulation() {
   sim::SimulationConfig c;
