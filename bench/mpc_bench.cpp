@@ -17,7 +17,7 @@
 #include <ctime>
 #include <vector>
 
-#include "../tests/control/mpc_test_support.hpp"
+#include "control/mpc_test_support.hpp"
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"

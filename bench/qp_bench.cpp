@@ -6,7 +6,7 @@
 //   - the n = 8 tension distribution QP (H = I, 6 equalities, bounds) and its fallback.
 #include <benchmark/benchmark.h>
 
-#include "../tests/qp/qp_problems.hpp"
+#include "qp/qp_problems.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 
