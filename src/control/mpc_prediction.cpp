@@ -69,6 +69,7 @@ CondensedPrediction::CondensedPrediction(int num_inputs, int horizon)
                  MpcInputMatrix::Zero(kMpcStateSize, num_inputs));
   markov_all_ = MpcInputMatrix::Zero(kMpcStateSize, num_inputs * horizon);
   weighted_all_ = markov_all_;
+  markov_t_all_ = MatrixX::Zero(num_inputs, kMpcStateSize * horizon);
   block_sum_ = MatrixX::Zero(num_inputs, num_inputs);
 }
 
@@ -107,35 +108,69 @@ void CondensedPrediction::forced_response(const VectorX& inputs, VectorX& out) c
   }
 }
 
+namespace {
+
+//! The blocks of EᵀK_Y·E (see CondensedPrediction::hessian) for m = M (Eigen::Dynamic: any m).
+//! Pᵀ is given explicitly (m×12, column-major), so each column of Pᵀ·W is twelve scaled copies
+//! of contiguous m-vectors, which vectorises along the column; a transposed view would make every
+//! entry a strided 12-term dot product. At fixed M the compiler also keeps a result column in
+//! registers and unrolls the mirrored (transposed) store.
+template <int M>
+void hessian_blocks(int m, int horizon, const double* markov_t, const double* weighted,
+                    double* sum_storage, MatrixX& hessian) {
+  using Block = Eigen::Matrix<double, M, M>;
+  using Stride = Eigen::OuterStride<>;
+  const Eigen::Index ld = hessian.rows();
+  Eigen::Map<Block> sum(sum_storage, m, m);
+  for (int d = 0; d < horizon; ++d) {
+    sum.setZero();
+    for (int s = 0; s + d < horizon; ++s) {
+      const Eigen::Map<const Eigen::Matrix<double, M, kMpcStateSize>> pt(
+          markov_t + (s + d) * kMpcStateSize * m, m, kMpcStateSize);
+      const Eigen::Map<const Eigen::Matrix<double, kMpcStateSize, M>> w(
+          weighted + s * m * kMpcStateSize, kMpcStateSize, m);
+      sum.noalias() += pt.lazyProduct(w);
+      const int l = horizon - 1 - s, j = l - d;
+      Eigen::Map<Block, 0, Stride> upper(hessian.data() + l * m * ld + j * m, m, m, Stride(ld));
+      upper = sum;
+      if (d > 0) {
+        Eigen::Map<Block, 0, Stride> lower(hessian.data() + j * m * ld + l * m, m, m, Stride(ld));
+        lower = sum.transpose();
+      } else {
+        // Diagonal blocks: PᵀKP rounds differently above and below; mirror the upper triangle
+        // so that H is exactly symmetric (the QP dump and the Cholesky see one matrix).
+        for (int a = 0; a < m; ++a)
+          for (int b = a + 1; b < m; ++b) upper(b, a) = upper(a, b);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void CondensedPrediction::hessian(const MpcState& stage_weights, double input_weight,
                                   MatrixX& hessian) {
   const int m = num_inputs_, n = horizon_;
   // The factor 2 of H = 2·(EᵀK_Y·E + K_U) is folded into the weighted blocks.
   weighted_all_ = (2.0 * stage_weights).asDiagonal() * markov_all_;
+  for (int k = 0; k < n; ++k)
+    markov_t_all_.middleCols(k * kMpcStateSize, kMpcStateSize) =
+        markov_all_.middleCols(k * m, m).transpose();
   // Block (j, l), j ≤ l, of EᵀK_Y·E is Σ_{i=l}^{N−1} P_{i−j}ᵀ·K·P_{i−l}. With d = l − j and
   // s = i − l it is S(d, N−1−l), S(d, L) = Σ_{s=0}^{L} P_{s+d}ᵀ·K·P_s: for each diagonal d a
-  // running sum over s gives every block of that diagonal, O(N²) m×12×m products in all.
-  // Lazy (coefficient-based) products on the side-by-side blocks: small m×12×m products gain
-  // nothing from GEMM blocking (measured, N = 20, m = 8, AVX-512: this 32 µs for the whole
-  // build; one (N·m)×12×(N·m) GEMM of all pairs instead, twice the flops, 44 µs).
-  for (int d = 0; d < n; ++d) {
-    block_sum_.setZero();
-    for (int s = 0; s + d < n; ++s) {
-      block_sum_.noalias() += markov_all_.middleCols((s + d) * m, m)
-                                  .transpose()
-                                  .lazyProduct(weighted_all_.middleCols(s * m, m));
-      const int l = n - 1 - s, j = l - d;
-      hessian.block(j * m, l * m, m, m) = block_sum_;
-      if (d > 0) {
-        hessian.block(l * m, j * m, m, m) = block_sum_.transpose();
-      } else {
-        // Diagonal blocks: PᵀKP rounds differently above and below; mirror the upper triangle
-        // so that H is exactly symmetric (the QP dump and the Cholesky see one matrix).
-        for (int a = 0; a < m; ++a)
-          for (int b = a + 1; b < m; ++b)
-            hessian(j * m + b, j * m + a) = hessian(j * m + a, j * m + b);
-      }
-    }
+  // running sum over s gives every block of that diagonal, N(N+1)/2 m×12×m products in all.
+  // (Measured, N = 20, m = 8, AVX-512: strided Pᵀ views, 32 µs for the whole build; one
+  // (N·m)×12×(N·m) GEMM of all pairs, twice the flops, 44 µs; this, see docs/performance.md.)
+  const double* pt = markov_t_all_.data();
+  const double* w = weighted_all_.data();
+  double* sum = block_sum_.data();
+  switch (m) {
+    case 6: hessian_blocks<6>(m, n, pt, w, sum, hessian); break;
+    case 7: hessian_blocks<7>(m, n, pt, w, sum, hessian); break;
+    case 8: hessian_blocks<8>(m, n, pt, w, sum, hessian); break;
+    case 10: hessian_blocks<10>(m, n, pt, w, sum, hessian); break;
+    case 12: hessian_blocks<12>(m, n, pt, w, sum, hessian); break;
+    default: hessian_blocks<Eigen::Dynamic>(m, n, pt, w, sum, hessian); break;
   }
   hessian.diagonal().array() += 2.0 * input_weight;
 }
