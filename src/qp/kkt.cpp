@@ -49,26 +49,36 @@ KktCertificate kkt_certificate(const Problem& problem, const VectorX& x, const V
 KktCertificate kkt_certificate(const Problem& problem, const VectorX& x, const VectorX& y_bounds,
                                const VectorX& y_rows, const VectorX& y_eq,
                                KktWorkspace& workspace) {
+  const Eigen::Index n = problem.num_variables(), m = problem.num_rows();
+  if (x.size() != n || y_rows.size() != m)
+    throw ArgumentError("qp::kkt_certificate: x/y sizes do not match the problem");
+  workspace.At_y.setZero(n);
+  workspace.Ax.setZero(m);
+  if (m > 0) {
+    workspace.At_y.noalias() = problem.A.transpose() * y_rows;
+    workspace.Ax.noalias() = problem.A * x;
+  }
+  return kkt_certificate_given_row_products(problem, x, y_bounds, y_rows, y_eq, workspace);
+}
+
+KktCertificate kkt_certificate_given_row_products(const Problem& problem, const VectorX& x,
+                                                  const VectorX& y_bounds, const VectorX& y_rows,
+                                                  const VectorX& y_eq, KktWorkspace& workspace) {
   const Eigen::Index n = problem.num_variables(), m = problem.num_rows(),
                      p = problem.num_equalities();
-  if (x.size() != n || y_bounds.size() != n || y_rows.size() != m || y_eq.size() != p)
+  if (x.size() != n || y_bounds.size() != n || y_rows.size() != m || y_eq.size() != p ||
+      workspace.Ax.size() != m || workspace.At_y.size() != n)
     throw ArgumentError("qp::kkt_certificate: x/y sizes do not match the problem");
 
   VectorX& Hx = workspace.Hx;
-  VectorX& At_y = workspace.At_y;
+  const VectorX& At_y = workspace.At_y;
   VectorX& Aeqt_y = workspace.Aeqt_y;
-  VectorX& Ax = workspace.Ax;
+  const VectorX& Ax = workspace.Ax;
   VectorX& Aeq_x = workspace.Aeq_x;
   Hx.resize(n);
   Hx.noalias() = problem.H * x;
-  At_y.setZero(n);
   Aeqt_y.setZero(n);
-  Ax.setZero(m);
   Aeq_x.setZero(p);
-  if (m > 0) {
-    At_y.noalias() = problem.A.transpose() * y_rows;
-    Ax.noalias() = problem.A * x;
-  }
   if (p > 0) {
     Aeqt_y.noalias() = problem.Aeq.transpose() * y_eq;
     Aeq_x.noalias() = problem.Aeq * x;

@@ -24,4 +24,11 @@ struct KktWorkspace {
 KktCertificate kkt_certificate(const Problem& problem, const VectorX& x, const VectorX& y_bounds,
                                const VectorX& y_rows, const VectorX& y_eq, KktWorkspace& workspace);
 
+//! Same again, with workspace.Ax = A·x and workspace.At_y = Aᵀ·y_rows already filled by a
+//! caller that knows A's structure (qp::RateLimitedSolver: first differences, O(n) instead of
+//! two dense products). Everything else, H·x first, is computed here.
+KktCertificate kkt_certificate_given_row_products(const Problem& problem, const VectorX& x,
+                                                  const VectorX& y_bounds, const VectorX& y_rows,
+                                                  const VectorX& y_eq, KktWorkspace& workspace);
+
 }  // namespace cdpr::qp
