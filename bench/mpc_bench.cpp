@@ -5,8 +5,9 @@
 // fresh MpcController (reset, then step on each recorded state, in order, so that the hot start
 // sees what it sees in the loop) and times each step. Steps 2.0–2.4 s (the gust and what follows)
 // are the "disturbance" phase, all others "calm". Counters: median, p99 (nearest rank) and max
-// per step in µs, mean and max QP iterations. Scenarios: the paper's gust (55, 55, 550 N for
-// 0.1 s) and a 10× stronger one for 0.2 s where tension and rate limits bind.
+// per step in µs, mean and max QP iterations. Scenarios ("strong" 0 / 1): the paper's gust
+// (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml) and the committed one where the
+// tension and rate limits bind (8 kN along +x for 0.2 s, scenarios/paper_disturbance_strong.yaml).
 //
 // Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
 // QP solve alone on recorded QPs, and scaling with N ∈ {10, 20, 30, 50} and m ∈ {6, 8, 12}.
@@ -89,12 +90,12 @@ struct Recording {
   control::PlatformState initial;
 };
 
-//! The closed loop of the scenario with gust scale `gust` (1: the paper's), recorded.
-const Recording& recording(int gust, std::shared_ptr<const model::RobotModel> robot = nullptr,
+//! The closed loop of the paper scenario (strong = 0) or the strong one (1), recorded.
+const Recording& recording(int strong, std::shared_ptr<const model::RobotModel> robot = nullptr,
                            int horizon = 20, double duration = -1.0, double gust_start = kGustStart,
                            bool cache = true) {
   static Recording cached[2];
-  const int slot = gust == 1 ? 0 : 1;
+  const int slot = strong ? 1 : 0;
   if (cache && !cached[slot].times.empty()) return cached[slot];
   static Recording scratch;
   Recording& rec = cache ? cached[slot] : scratch;
@@ -108,9 +109,12 @@ const Recording& recording(int gust, std::shared_ptr<const model::RobotModel> ro
   config.control_period = kPeriod;
   config.substeps = 10;
   config.duration = duration;
-  const double scale = gust;
-  config.disturbances.push_back(
-      {gust_start, gust == 1 ? 0.1 : 0.2, scale * (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  if (strong)
+    config.disturbances.push_back(
+        {gust_start, 0.2, (Vector6() << 8000, 0, 0, 0, 0, 0).finished()});
+  else
+    config.disturbances.push_back(
+        {gust_start, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
   sim::simulate(*rec.robot, rec.ref, recorder, config);
   rec.times = std::move(recorder.times);
   rec.states = std::move(recorder.states);
@@ -132,6 +136,7 @@ struct Replay {
   double iterations_sum = 0;
   int iterations_max = 0, unsolved = 0;
   double kkt_max = 0;
+  qp::RateLimitedSolver::Stats factor;  //!< the reduced factor's work over the whole replay
 };
 
 //! Replays the recording through a fresh controller, timing every step (its wall time, the
@@ -163,11 +168,12 @@ Replay replay(const Recording& rec, const control::MpcSettings& settings, double
     if (d.qp_status != qp::Status::solved) ++out.unsolved;
     out.kkt_max = std::max(out.kkt_max, d.kkt_residual);
   }
+  out.factor = mpc.rate_solver_stats();
   return out;
 }
 
-void replay_benchmark(benchmark::State& st, int gust, control::MpcQpSolver solver) {
-  const Recording& rec = recording(gust);
+void replay_benchmark(benchmark::State& st, int strong, control::MpcQpSolver solver) {
+  const Recording& rec = recording(strong);
   control::MpcSettings settings;
   settings.solver = solver;
   Replay last;
@@ -183,16 +189,21 @@ void replay_benchmark(benchmark::State& st, int gust, control::MpcQpSolver solve
   st.counters["iter_max"] = last.iterations_max;
   st.counters["unsolved"] = last.unsolved;
   st.counters["kkt_max"] = last.kkt_max;
+  const double steps = static_cast<double>(last.all_us.size());
+  st.counters["refactor_per_step"] = static_cast<double>(last.factor.refactorizations) / steps;
+  st.counters["pcg_per_step"] = static_cast<double>(last.factor.pcg_iterations) / steps;
+  st.counters["updates_per_step"] =
+      static_cast<double>(last.factor.appends + last.factor.removals) / steps;
 }
 
 void BM_MpcStepPaper(benchmark::State& st) {
-  replay_benchmark(st, 1, control::MpcQpSolver::rate_limited);
+  replay_benchmark(st, 0, control::MpcQpSolver::rate_limited);
 }
 void BM_MpcStepStrongGust(benchmark::State& st) {
-  replay_benchmark(st, 10, control::MpcQpSolver::rate_limited);
+  replay_benchmark(st, 1, control::MpcQpSolver::rate_limited);
 }
 void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
-  replay_benchmark(st, 1, control::MpcQpSolver::dense);
+  replay_benchmark(st, 0, control::MpcQpSolver::dense);
 }
 BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -208,9 +219,9 @@ void BM_MpcStep400AroundGust(benchmark::State& st) {
   st.counters["iter_max"] = last.iterations_max;
 }
 BENCHMARK(BM_MpcStep400AroundGust)
-    ->ArgName("gust")
+    ->ArgName("strong")
+    ->Arg(0)
     ->Arg(1)
-    ->Arg(10)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
@@ -250,9 +261,9 @@ void BM_QpAloneOnRecordedGust(benchmark::State& st) {
     st.counters["iter" + std::to_string(i) + (i == 7 ? "+" : "")] = histogram[i];
 }
 BENCHMARK(BM_QpAloneOnRecordedGust)
-    ->ArgName("gust")
+    ->ArgName("strong")
+    ->Arg(0)
     ->Arg(1)
-    ->Arg(10)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
@@ -343,7 +354,7 @@ std::shared_ptr<const model::RobotModel> robot_with(int m) {
 // Scaling: 400 steps of a closed loop with the paper's gust at 0.1 s (0.0–0.4 s), per N and m.
 void BM_MpcScaling(benchmark::State& st) {
   const int N = static_cast<int>(st.range(0)), m = static_cast<int>(st.range(1));
-  const Recording& rec = recording(1, robot_with(m), N, 0.3995, 0.1, false);
+  const Recording& rec = recording(0, robot_with(m), N, 0.3995, 0.1, false);
   control::MpcSettings settings;
   settings.horizon = N;
   Replay last;

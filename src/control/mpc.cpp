@@ -292,6 +292,9 @@ const qp::Result& MpcController::last_result() const { return impl_->result; }
 const VectorX& MpcController::last_tensions() const { return impl_->applied; }
 MpcTensionSource MpcController::last_source() const { return impl_->source; }
 const MpcStepTiming& MpcController::last_timing() const { return impl_->timing; }
+const qp::RateLimitedSolver::Stats& MpcController::rate_solver_stats() const {
+  return impl_->rate_solver.stats();
+}
 double MpcController::cost(const VectorX& plan) const {
   const Impl& s = *impl_;
   if (plan.size() != s.n)

@@ -18,6 +18,13 @@
 // (y_r(s) = −Σ_{t≥s} G_t), rows at or below it from the bottom (y_r(s) = Σ_{a≤t<s} G_t), and the
 // fixing constraint takes −Σ_segment G. A free segment needs Σ_segment G = 0: the reduced
 // gradient, zero at the minimiser of the equality-constrained subproblem.
+//
+// Reduced factor: the free segments, in the order they joined ("reduced variables", var_*),
+// with Mr = SᵀHS (lower triangle) and its Cholesky factor L. sync() matches them to the
+// segments rebuild() finds: a variable whose segment is gone is deleted (L's trailing block
+// takes a rank-1 update with the deleted column), a new segment is appended (L bordered by one
+// forward substitution). L·Lᵀ = Mr exactly while factor_exact; a new H makes it the factor of an
+// earlier Mr, which then preconditions CG (solve_reduced).
 #include "cdpr/qp/rate_limited_solver.hpp"
 
 #include <Eigen/Cholesky>
@@ -46,6 +53,18 @@ constexpr double kDualTolerance = 1e-11;
 constexpr double kDirectionTolerance = 1e-13;
 // An answer whose certificate is worse than this is not reported as solved.
 constexpr double kCertificateLimit = 1e-6;
+// The reduced systems are solved to this fraction of the dual scale (the certificate then shows
+// stationarity near 1e-13, far inside its 1e-6 limit).
+constexpr double kSolveTolerance = 1e-11;
+// Preconditioned CG iterations with the factor of an earlier Hessian before refactorising.
+constexpr int kMaxPcgIterations = 4;
+// After this many working-set changes in one solve, more are likely (the plan is moving): an
+// exact factor then pays for itself, each later change costs two triangular solves instead of a
+// few CG iterations.
+constexpr int kRefactorAfterChanges = 2;
+// More new reduced variables than this fraction of all of them: factorise afresh rather than
+// border the factor one row at a time.
+constexpr int kBulkAppendDivisor = 6;
 
 double as_lower(double v) { return is_bound(v) ? v : -kInf; }
 double as_upper(double v) { return is_bound(v) ? v : kInf; }
@@ -62,11 +81,16 @@ struct RateLimitedSolver::Impl {
                        &guess_x, &last_x})
       v->setZero(n);
     for (Eigen::VectorXi* v :
-         {&bstate, &rstate, &seg, &guess_b, &guess_r, &last_b, &last_r, &members, &seg_fill})
+         {&bstate, &rstate, &seg, &guess_b, &guess_r, &last_b, &last_r})
       v->setZero(n);
-    seg_begin.setZero(n + 1);
-    HS.setZero(n, n);
-    M.setZero(n, n);
+    for (Eigen::VectorXi* v : {&canon_chain, &canon_first, &canon_last, &canon_pos, &var_chain,
+                               &var_first, &var_last, &var_index})
+      v->setZero(n);
+    start_pos.setConstant(n, -1);
+    for (VectorX* v : {&rgv, &sol, &pcg_r, &pcg_z, &pcg_p, &pcg_q, &scratch, &column_sum})
+      v->setZero(n);
+    Mr.setZero(n, n);
+    L.setZero(n, n);
     active_set.bounds.setZero(n);
     active_set.rows.setZero(n);
     // The certificate's scratch at its final sizes, so that no solve allocates.
@@ -80,9 +104,24 @@ struct RateLimitedSolver::Impl {
   const Problem* problem = nullptr;
   VectorX x, G, p, dz, rg, lbv, ubv, lAv, uAv, lo, hi, off, yb, yr, guess_x, last_x;
   Eigen::VectorXi bstate, rstate, seg, guess_b, guess_r, last_b, last_r;
-  Eigen::VectorXi members, seg_begin, seg_fill;  // free-segment members grouped by segment
-  MatrixX HS, M;  // H·S (n×nf) and SᵀHS (nf×nf, factorised in place)
-  int nf = 0;     // free segments
+  int nf = 0;  // free segments of the working set
+  // Free segments in rebuild()'s order: chain, first and last stage, and position in the factor.
+  Eigen::VectorXi canon_chain, canon_first, canon_last, canon_pos;
+
+  // The reduced variables in factor order. They persist across solves: the factor of the last
+  // step's reduced Hessian preconditions this step's, and a working-set change edits it (one
+  // row appended, or one removed with a rank-1 update) instead of refactorising.
+  int nv = 0;
+  int nv_multi = 0;  // of which segments of more than one variable
+  Eigen::VectorXi var_chain, var_first, var_last;
+  Eigen::VectorXi var_index;  // first member, var_first·m + var_chain
+  Eigen::VectorXi start_pos;  // n: factor position of the variable whose segment starts at j
+  MatrixX Mr;                 // nv×nv, lower triangle: s_uᵀ·H·s_v
+  MatrixX L;                  // lower nv×nv, L·Lᵀ = Mr exactly when factor_exact
+  bool factor_exact = false;
+  bool factor_broken = false;  // a bordering step lost positive definiteness: refactorise
+  VectorX rgv, sol, pcg_r, pcg_z, pcg_p, pcg_q, scratch, column_sum;
+  RateLimitedSolver::Stats stats;
   int iterations = 0;
   bool have_last = false;
   double dual_scale = 1.0;
@@ -182,6 +221,11 @@ struct RateLimitedSolver::Impl {
           }
         }
         const int id = fixed ? -1 : nf++;
+        if (id >= 0) {
+          canon_chain(id) = i;
+          canon_first(id) = a;
+          canon_last(id) = b;
+        }
         for (int s = a; s <= b; ++s) {
           const int j = s * m + i;
           x(j) = z + off(j);
@@ -251,62 +295,226 @@ struct RateLimitedSolver::Impl {
     G += P.g;
   }
 
-  Status run() {
-    const Problem& P = *problem;
+  // ---- The reduced factor -------------------------------------------------------------------
+
+  //! Σ over the members of reduced variable u of v (members: stages first…last of its chain).
+  double gather(const double* v, int u) const {
+    double sum = 0.0;
+    for (int k = var_first(u), j = var_first(u) * m + var_chain(u); k <= var_last(u); ++k, j += m)
+      sum += v[j];
+    return sum;
+  }
+
+  //! Rows begin…end−1 of column v of Mr: H's column of v's segment (summed over its members),
+  //! gathered at the members of each row's segment. Most segments are single variables, so
+  //! this is mostly a plain gather from H.
+  void compute_mr_column(int v, int begin, int end) {
+    const MatrixX& H = problem->H;
+    const double* column = H.col(var_index(v)).data();
+    if (var_last(v) > var_first(v)) {
+      const int i = var_chain(v);
+      column_sum = H.col(var_index(v));
+      for (int k = var_first(v) + 1; k <= var_last(v); ++k) column_sum += H.col(k * m + i);
+      column = column_sum.data();
+    }
+    double* out = Mr.col(v).data();
+    const int* first = var_index.data();
+    for (int u = begin; u < end; ++u) out[u] = column[first[u]];
+    if (nv_multi == 0) return;
+    for (int u = begin; u < end; ++u)
+      for (int k = var_first(u) + 1, j = first[u] + m; k <= var_last(u); ++k, j += m)
+        out[u] += column[j];
+  }
+
+  //! Factorises Mr afresh. False when it is not (numerically) positive definite.
+  bool refactor() {
+    ++stats.refactorizations;
+    factor_broken = false;
+    if (nv == 0) {
+      factor_exact = true;
+      return true;
+    }
+    auto block = L.topLeftCorner(nv, nv);
+    block.triangularView<Eigen::Lower>() = Mr.topLeftCorner(nv, nv);
+    Eigen::Ref<MatrixX> reduced(block);
+    const Eigen::LLT<Eigen::Ref<MatrixX>, Eigen::Lower> llt(reduced);
+    factor_exact = llt.info() == Eigen::Success;
+    factor_broken = !factor_exact;
+    return factor_exact;
+  }
+
+  //! Appends canonical free segment c as reduced variable nv; borders L unless `bulk` (the
+  //! caller refactorises).
+  void append(int c, bool bulk) {
+    const int v = nv;
+    var_chain(v) = canon_chain(c);
+    var_first(v) = canon_first(c);
+    var_last(v) = canon_last(c);
+    var_index(v) = var_first(v) * m + var_chain(v);
+    if (var_last(v) > var_first(v)) ++nv_multi;
+    start_pos(var_index(v)) = v;
+    canon_pos(c) = v;
+    ++nv;
+    compute_mr_column(v, 0, v + 1);
+    for (int u = 0; u < v; ++u) Mr(v, u) = Mr(u, v);
+    if (bulk || factor_broken) return;
+    ++stats.appends;
+    // [L 0; wᵀ d]: L·w = Mr(0:v, v), d² = Mr(v, v) − wᵀw (its Schur complement).
+    auto w = scratch.head(v);
+    w = Mr.col(v).head(v);
+    L.topLeftCorner(v, v).triangularView<Eigen::Lower>().solveInPlace(w);
+    const double d2 = Mr(v, v) - w.squaredNorm();
+    if (!(d2 > 1e-12 * Mr(v, v))) {
+      factor_broken = true;
+      return;
+    }
+    L.row(v).head(v) = w.transpose();
+    L(v, v) = std::sqrt(d2);
+  }
+
+  //! Removes reduced variable u: deletes its row and column from L (the trailing block takes
+  //! a rank-1 update with the deleted column, so L·Lᵀ stays the matrix with row/column u
+  //! removed), and from Mr.
+  void remove(int u) {
+    ++stats.removals;
+    const int r = nv - u - 1;
+    if (!factor_broken && r > 0) {
+      auto deleted = scratch.head(r);
+      deleted = L.col(u).segment(u + 1, r);
+      for (int k = 0; k < r; ++k) {
+        const int kk = u + 1 + k;
+        const double diag = L(kk, kk);
+        const double root = std::hypot(diag, deleted(k));
+        const double c = root / diag, s = deleted(k) / diag;
+        L(kk, kk) = root;
+        const int rest = r - k - 1;
+        if (rest > 0) {
+          auto column = L.col(kk).segment(kk + 1, rest);
+          auto tail = deleted.segment(k + 1, rest);
+          column = (column + s * tail) / c;
+          tail = c * tail - s * column;
+        }
+      }
+    }
+    // Close the gap in the lower triangles of L and Mr: rows below u move up one, columns right
+    // of u move left one (contiguous column pieces, so plain memory moves).
+    for (MatrixX* matrix : {&L, &Mr}) {
+      for (int c = 0; c < nv; ++c) {
+        if (c == u) continue;
+        const double* from = matrix->col(c).data();
+        if (c < u) {
+          double* to = matrix->col(c).data();
+          std::copy(from + u + 1, from + nv, to + u);
+        } else {
+          double* to = matrix->col(c - 1).data();
+          std::copy(from + c, from + nv, to + c - 1);
+        }
+      }
+    }
+    start_pos(var_index(u)) = -1;
+    if (var_last(u) > var_first(u)) --nv_multi;
+    for (int c = u + 1; c < nv; ++c) {
+      var_chain(c - 1) = var_chain(c);
+      var_first(c - 1) = var_first(c);
+      var_last(c - 1) = var_last(c);
+      var_index(c - 1) = var_index(c);
+      start_pos(var_index(c - 1)) = c - 1;
+    }
+    --nv;
+  }
+
+  //! Brings the reduced variables in line with the segments of the working set (after
+  //! rebuild()); `new_hessian`: H differs from the one Mr was computed with.
+  bool sync(bool new_hessian) {
+    for (int u = nv - 1; u >= 0; --u) {
+      const int c = seg(var_first(u) * m + var_chain(u));
+      if (c < 0 || canon_first(c) != var_first(u) || canon_last(c) != var_last(u)) remove(u);
+    }
+    if (new_hessian) {
+      // The lower triangle only: it is all that CG, the factorisation and bordering read.
+      for (int v = 0; v < nv; ++v) compute_mr_column(v, v, nv);
+      factor_exact = false;
+    }
+    int missing = 0;
+    for (int c = 0; c < nf; ++c) {
+      const int u = start_pos(canon_first(c) * m + canon_chain(c));
+      canon_pos(c) = u;
+      if (u < 0) ++missing;
+    }
+    const bool bulk = missing > 0 && missing * kBulkAppendDivisor > nf;
+    for (int c = 0; c < nf; ++c)
+      if (canon_pos(c) < 0) append(c, bulk);
+    if (bulk || factor_broken) return refactor();
+    return true;
+  }
+
+  //! v ← (L·Lᵀ)⁻¹·v on the first nv entries.
+  void apply_factor(VectorX& v) const {
+    auto head = v.head(nv);
+    L.topLeftCorner(nv, nv).triangularView<Eigen::Lower>().solveInPlace(head);
+    L.topLeftCorner(nv, nv).transpose().triangularView<Eigen::Upper>().solveInPlace(head);
+  }
+
+  //! Solves Mr·sol = rhs (both of size nv, in sol / pcg_r): directly when the factor is exact,
+  //! else by conjugate gradients preconditioned with the factor, refactorising when they do
+  //! not converge within kMaxPcgIterations. False on a numerical failure.
+  bool solve_reduced(const VectorX& rhs, bool want_exact) {
+    const double tolerance = kSolveTolerance * std::max(dual_scale, rhs.head(nv).lpNorm<Eigen::Infinity>());
+    if (rhs.head(nv).lpNorm<Eigen::Infinity>() <= tolerance) {
+      sol.head(nv).setZero();
+      return true;
+    }
+    if (!factor_exact && want_exact && !refactor()) return false;
+    if (!factor_exact) {
+      auto step = sol.head(nv);
+      auto r = pcg_r.head(nv);
+      auto z = pcg_z.head(nv);
+      auto direction = pcg_p.head(nv);
+      auto q = pcg_q.head(nv);
+      step.setZero();
+      r = rhs.head(nv);
+      pcg_z.head(nv) = r;
+      apply_factor(pcg_z);
+      direction = z;
+      double rz = r.dot(z);
+      for (int it = 0; it < kMaxPcgIterations; ++it) {
+        ++stats.pcg_iterations;
+        q.noalias() = Mr.topLeftCorner(nv, nv).selfadjointView<Eigen::Lower>() * direction;
+        const double curvature = direction.dot(q);
+        if (!(curvature > 0.0)) break;
+        const double alpha = rz / curvature;
+        step += alpha * direction;
+        r -= alpha * q;
+        if (r.lpNorm<Eigen::Infinity>() <= tolerance) return step.allFinite();
+        z = r;
+        apply_factor(pcg_z);
+        const double rz_next = r.dot(z);
+        direction = z + (rz_next / rz) * direction;
+        rz = rz_next;
+      }
+      if (!refactor()) return false;
+    }
+    sol.head(nv) = rhs.head(nv);
+    apply_factor(sol);
+    return sol.head(nv).allFinite();
+  }
+
+  // ---- The active-set iteration ----------------------------------------------------------------
+
+  Status run(bool new_hessian) {
     iterations = 0;
+    rebuild();
+    gradient();
+    bool fresh = new_hessian;
     for (;;) {
-      rebuild();
-      gradient();
+      if (!sync(fresh)) return Status::numerical_failure;
+      fresh = false;
       if (nf > 0) {
-        // Reduced Hessian SᵀHS and gradient Sᵀ(Hx + g). Members of the free segments grouped
-        // by segment: HS column u is the sum of H's columns of segment u (contiguous, vector
-        // adds), M(u, v) the sum of HS(·, v) over segment u (a gather: only the lower triangle,
-        // which is all the Cholesky reads).
-        int count = 0;
-        for (int u = 0; u < nf; ++u) seg_begin(u) = 0;
-        for (int j = 0; j < n; ++j)
-          if (seg(j) >= 0) ++seg_begin(seg(j));
-        for (int u = 0; u < nf; ++u) {
-          const int size = seg_begin(u);
-          seg_begin(u) = count;
-          count += size;
-        }
-        seg_begin(nf) = count;
-        for (int u = 0; u < nf; ++u) seg_fill(u) = seg_begin(u);
-        for (int j = 0; j < n; ++j)
-          if (seg(j) >= 0) members(seg_fill(seg(j))++) = j;
-        const bool singletons = count == nf;
-        for (int u = 0; u < nf; ++u) {
-          auto column = HS.col(u);
-          column = P.H.col(members(seg_begin(u)));
-          double gradient_sum = G(members(seg_begin(u)));
-          for (int t = seg_begin(u) + 1; t < seg_begin(u + 1); ++t) {
-            column += P.H.col(members(t));
-            gradient_sum += G(members(t));
-          }
-          rg(u) = gradient_sum;
-        }
-        for (int v = 0; v < nf; ++v) {
-          const double* hs = HS.col(v).data();
-          double* out = M.col(v).data();
-          if (singletons) {
-            for (int u = v; u < nf; ++u) out[u] = hs[members(u)];
-          } else {
-            for (int u = v; u < nf; ++u) {
-              double sum = 0.0;
-              for (int t = seg_begin(u); t < seg_begin(u + 1); ++t) sum += hs[members(t)];
-              out[u] = sum;
-            }
-          }
-        }
-        Eigen::Ref<MatrixX> reduced(M.topLeftCorner(nf, nf));
-        const Eigen::LLT<Eigen::Ref<MatrixX>, Eigen::Lower> llt(reduced);
-        if (llt.info() != Eigen::Success) return Status::numerical_failure;
-        auto step = dz.head(nf);
-        step = -rg.head(nf);
-        llt.solveInPlace(step);
-        if (!step.allFinite()) return Status::numerical_failure;
-        for (int j = 0; j < n; ++j) p(j) = seg(j) >= 0 ? dz(seg(j)) : 0.0;
+        // Reduced gradient Sᵀ(Hx + g) in factor order, then the step dz = −Mr⁻¹·rg.
+        for (int u = 0; u < nv; ++u) rgv(u) = -gather(G.data(), u);
+        if (!solve_reduced(rgv, iterations >= kRefactorAfterChanges))
+          return Status::numerical_failure;
+        for (int j = 0; j < n; ++j) p(j) = seg(j) >= 0 ? sol(canon_pos(seg(j))) : 0.0;
 
         // Ratio test over the constraints the step moves.
         const double tiny = kDirectionTolerance * p.lpNorm<Eigen::Infinity>();
@@ -330,32 +538,36 @@ struct RateLimitedSolver::Impl {
           const double a = std::max(0.0, (bound - value) / d);
           if (a < alpha) alpha = a, block = n + j, block_side = d < 0.0 ? -1 : 1;
         }
+        x += alpha * p;
+        G.noalias() += alpha * problem->H * p;
         if (block >= 0) {
-          x += alpha * p;
           if (block < n)
             bstate(block) = block_side;
           else
             rstate(block - n) = block_side;
+          rebuild();
           if (++iterations >= settings.max_iterations) {
-            rebuild();
             gradient();
             return Status::iteration_limit;
           }
           continue;
         }
-        // Full step: the minimiser of this working set. G + H·p = G + HS·dz.
-        x += p;
-        G.noalias() += HS.leftCols(nf) * dz.head(nf);
       }
       multipliers();
       const int drop = worst_multiplier();
-      if (drop < 0) return Status::solved;
+      if (drop < 0) {
+        if (iterations > 0) {  // G was updated along the way: the multipliers from a fresh one
+          gradient();
+          multipliers();
+        }
+        return Status::solved;
+      }
       if (drop < n)
         bstate(drop) = 0;
       else
         rstate(drop - n) = 0;
+      rebuild();
       if (++iterations >= settings.max_iterations) {
-        rebuild();
         gradient();
         return Status::iteration_limit;
       }
@@ -386,7 +598,7 @@ struct RateLimitedSolver::Impl {
       yr.setZero();
     } else {
       select_active(any_side);
-      status = run();
+      status = run(true);
       if (status == Status::iteration_limit || status == Status::numerical_failure) multipliers();
     }
     result.status = status;
@@ -397,8 +609,16 @@ struct RateLimitedSolver::Impl {
     result.iterations = iterations;
     result.objective = 0.5 * x.dot(G + P.g);
     if (settings.compute_certificate) {
-      result.kkt =
-          kkt_certificate(P, result.x, result.y_bounds, result.y_rows, result.y_eq, kkt_workspace);
+      // A·x and Aᵀ·y of the first-difference rows by their structure (A as documented above;
+      // has_rate_structure checks a given A once).
+      VectorX& Ax = kkt_workspace.Ax;
+      VectorX& At_y = kkt_workspace.At_y;
+      for (int j = 0; j < n; ++j) {
+        Ax(j) = j >= m ? result.x(j) - result.x(j - m) : result.x(j);
+        At_y(j) = j + m < n ? result.y_rows(j) - result.y_rows(j + m) : result.y_rows(j);
+      }
+      result.kkt = kkt_certificate_given_row_products(P, result.x, result.y_bounds, result.y_rows,
+                                                      result.y_eq, kkt_workspace);
       if (status == Status::solved && !(result.kkt.max_relative() <= kCertificateLimit))
         result.status = Status::numerical_failure;
     }
@@ -491,6 +711,8 @@ Status RateLimitedSolver::solve_shifted(const Problem& problem, Result& result, 
 }
 
 const ActiveSet& RateLimitedSolver::active_set() const { return impl_->active_set; }
+const RateLimitedSolver::Stats& RateLimitedSolver::stats() const { return impl_->stats; }
+void RateLimitedSolver::reset_stats() { impl_->stats = {}; }
 const Settings& RateLimitedSolver::settings() const { return impl_->settings; }
 Settings& RateLimitedSolver::settings() { return impl_->settings; }
 

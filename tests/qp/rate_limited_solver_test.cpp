@@ -186,6 +186,74 @@ TEST(RateLimitedSolver, HotStartGivesTheSameAnswerInFewerIterations) {
   EXPECT_LT(hot_total * 4, cold_total) << "hot " << hot_total << ", cold " << cold_total;
 }
 
+// The reduced factor persists across solves (docs/performance.md): an earlier step's factor
+// preconditions CG on this step's reduced Hessian, and working-set changes edit it. Each path
+// is checked against the dense solver on every QP, and the work counters show it was taken.
+
+TEST(RateLimitedSolver, SlowlyChangingHessiansReuseTheFactor) {
+  Rng rng(404);
+  const int N = 10, m = 4;
+  Problem p = rate_problem(404, N, m, 0.05);
+  const MatrixX H0 = p.H;
+  const MatrixX dH = test::random_spd(rng, N * m, 10.0);
+  RateLimitedSolver solver(N, m);
+  DenseSolver dense(N * m, N * m, 0);
+  Result answer, reference;
+  const int steps = 40;
+  for (int step = 0; step < steps; ++step) {
+    // Relative changes of 1e-5 per step, as the MPC's H sees at 1 kHz.
+    p.H = H0 + (1e-5 * step) * H0.norm() / dH.norm() * dH;
+    p.g += 1e-3 * rng.normal_vector(N * m);
+    ASSERT_EQ(solver.solve_shifted(p, answer, 0), Status::solved) << step;
+    ASSERT_EQ(dense.solve(p, reference), Status::solved) << step;
+    EXPECT_LT(relative_difference(answer.x, reference.x), 1e-9) << step;
+    EXPECT_LT(kkt_certificate(p, answer).max_relative(), 1e-9) << step;
+  }
+  const RateLimitedSolver::Stats& work = solver.stats();
+  EXPECT_GT(work.pcg_iterations, steps - 1);
+  EXPECT_LT(work.refactorizations, steps / 4) << "the factor was not reused";
+}
+
+TEST(RateLimitedSolver, HessianJumpsFallBackToAFreshFactor) {
+  // Unrelated Hessians on consecutive solves: CG preconditioned with the old factor cannot
+  // converge in its few iterations, the solver refactorises and is still exact.
+  Rng rng(405);
+  const int N = 8, m = 3;
+  Problem p = rate_problem(405, N, m, 2.0);
+  RateLimitedSolver solver(N, m);
+  DenseSolver dense(N * m, N * m, 0);
+  Result answer, reference;
+  for (int step = 0; step < 10; ++step) {
+    p.H = test::random_spd(rng, N * m, 1e4);
+    ASSERT_EQ(solver.solve_shifted(p, answer, 0), Status::solved) << step;
+    ASSERT_EQ(dense.solve(p, reference), Status::solved) << step;
+    EXPECT_LT(relative_difference(answer.x, reference.x), 1e-9) << step;
+    EXPECT_LT(kkt_certificate(p, answer).max_relative(), 1e-9) << step;
+  }
+  EXPECT_GE(solver.stats().refactorizations, 10);
+}
+
+TEST(RateLimitedSolver, ManyWorkingSetChangesEditTheFactor) {
+  // One solver across unrelated problems of one size, each hot-started from the last answer:
+  // dozens of constraints enter and leave, and the factor is bordered and downdated in place.
+  RateLimitedSolver solver(12, 5);
+  DenseSolver dense(60, 60, 0);
+  Result answer, reference;
+  long long changes = 0;
+  for (unsigned seed = 500; seed < 530; ++seed) {
+    const Problem p = rate_problem(seed, 12, 5, 4.0, seed % 3 == 0 ? 0.1 : 0.0);
+    ASSERT_EQ(solver.solve_shifted(p, answer, 0), Status::solved) << seed;
+    ASSERT_EQ(dense.solve(p, reference), Status::solved) << seed;
+    EXPECT_LT(relative_difference(answer.x, reference.x), 1e-9) << seed;
+    EXPECT_LT(kkt_certificate(p, answer).max_relative(), 1e-9) << seed;
+    changes += answer.iterations;
+  }
+  const RateLimitedSolver::Stats& work = solver.stats();
+  EXPECT_GT(changes, 100);
+  EXPECT_GT(work.appends, 30);
+  EXPECT_GT(work.removals, 30);
+}
+
 TEST(RateLimitedSolver, GeneralGuessAndStructureCheck) {
   const Problem p = rate_problem(90, 5, 3);
   Result reference, r;

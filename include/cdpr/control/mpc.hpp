@@ -6,6 +6,7 @@
 
 #include "cdpr/control/controller.hpp"
 #include "cdpr/qp/problem.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
 
 namespace cdpr::control {
 
@@ -74,6 +75,9 @@ class MpcController final : public Controller {
   const VectorX& last_tensions() const;
   MpcTensionSource last_source() const;
   const MpcStepTiming& last_timing() const;
+  //! Cumulative work of the rate-limited solver's reduced factor since construction
+  //! (refactorisations, bordered and deleted rows, preconditioned CG iterations).
+  const qp::RateLimitedSolver::Stats& rate_solver_stats() const;
   //! J of eq. (15) for a plan U (N·m tensions, N) at the last step's state and reference:
   //! ½UᵀHU + gᵀU + rᵀK_Y·r with r = D·y + F − w. Allocates (diagnostics, not per step).
   double cost(const VectorX& plan) const;

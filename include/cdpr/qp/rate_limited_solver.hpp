@@ -15,8 +15,16 @@
 //! substitution, not by a factorisation of the constraints: an active row ties x_{k,i} to
 //! x_{k−1,i}, so the variables of one index i form chains ("segments"); a segment with an active
 //! bound (or an active stage-0 row) is fixed, every other segment is one reduced variable. The
-//! reduced Hessian SᵀHS (sums of rows and columns of H) is factorised once per iteration, and
-//! the multipliers follow from the gradient Hx + g by a back-substitution along each segment.
+//! multipliers follow from the gradient Hx + g by a back-substitution along each segment.
+//!
+//! The reduced Hessian SᵀHS (sums of rows and columns of H) is never refactorised per
+//! iteration. Its Cholesky factor persists across solves and working-set changes: a freed
+//! segment borders it with one row, a fixed or merged one is deleted by a rank-1 update; and
+//! when H has changed since (the next receding-horizon step), the old factor preconditions
+//! conjugate gradients on the new SᵀHS, refactorised only when they do not converge within a few
+//! iterations or many constraints change in one solve. Every answer is still the exact minimiser
+//! of this problem: the reduced systems are solved to 1e-11 of the dual scale and the KKT
+//! certificate is computed from scratch (stats() counts the work).
 //!
 //! The workspace is sized in the constructor; solve() allocates nothing.
 #include <memory>
@@ -60,6 +68,21 @@ class RateLimitedSolver {
 
   //! Working set at the end of the last solve (−1 lower, +1 upper, 0 inactive; rows in A's order).
   const ActiveSet& active_set() const;
+
+  //! Work counters of the reduced factor, cumulative since construction (or reset_stats()):
+  //! how each working set's reduced Hessian SᵀHS was solved. Every solve recomputes SᵀHS for
+  //! the current H; the Cholesky factor of an earlier step's SᵀHS preconditions conjugate
+  //! gradients on it, and is refactorised only when they do not converge within a few
+  //! iterations. A working-set change edits the factor: a freed segment appends a row, a fixed
+  //! or merged one is removed by a rank-1 update.
+  struct Stats {
+    long long refactorizations = 0;  //!< full Cholesky factorisations
+    long long appends = 0;           //!< rows bordered onto the factor
+    long long removals = 0;          //!< rows deleted from the factor
+    long long pcg_iterations = 0;    //!< preconditioned CG iterations (one product SᵀHS·v each)
+  };
+  const Stats& stats() const;
+  void reset_stats();
 
   const Settings& settings() const;
   Settings& settings();
