@@ -190,8 +190,8 @@ MpcController::MpcController(std::shared_ptr<const model::RobotModel> model, Mpc
 
 MpcController::~MpcController() = default;
 
-void MpcController::reset(double /*t0*/, const PlatformState& state,
-                          const trajectory::Trajectory& /*reference*/) {
+void MpcController::reset(double t0, const PlatformState& state,
+                          const trajectory::Trajectory& reference) {
   Impl& s = *impl_;
   // Start-up tension: the static min-norm distribution that holds the platform at the initial
   // pose (W·τ = −g); the first rate row is measured against it.
@@ -211,6 +211,18 @@ void MpcController::reset(double /*t0*/, const PlatformState& state,
   s.result.y_bounds.setZero(s.n);
   s.result.y_rows.setZero(s.n);
   s.timing = {};
+  // Warm-up: solve the QP of the initial state once, here in the set-up, so that the first
+  // control step is hot-started like every later one (a cold start changes ≈ 22 constraints of
+  // the working set; docs/performance.md). Its answer is not applied.
+  s.build(t0, state, reference);
+  if (s.settings.solver == MpcQpSolver::rate_limited) {
+    s.rate_solver.solve(s.problem, s.result);
+    s.have_guess = s.result.status == qp::Status::solved;
+  } else {
+    s.solver.solve(s.problem, s.result);
+    s.have_guess = s.result.status == qp::Status::solved;
+    if (s.have_guess) s.guess = s.solver.active_set();
+  }
 }
 
 void MpcController::set_previous_tensions(const VectorX& tensions) {

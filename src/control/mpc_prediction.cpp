@@ -165,12 +165,24 @@ void CondensedPrediction::hessian(const MpcState& stage_weights, double input_we
   const double* w = weighted_all_.data();
   double* sum = block_sum_.data();
   switch (m) {
-    case 6: hessian_blocks<6>(m, n, pt, w, sum, hessian); break;
-    case 7: hessian_blocks<7>(m, n, pt, w, sum, hessian); break;
-    case 8: hessian_blocks<8>(m, n, pt, w, sum, hessian); break;
-    case 10: hessian_blocks<10>(m, n, pt, w, sum, hessian); break;
-    case 12: hessian_blocks<12>(m, n, pt, w, sum, hessian); break;
-    default: hessian_blocks<Eigen::Dynamic>(m, n, pt, w, sum, hessian); break;
+    case 6:
+      hessian_blocks<6>(m, n, pt, w, sum, hessian);
+      break;
+    case 7:
+      hessian_blocks<7>(m, n, pt, w, sum, hessian);
+      break;
+    case 8:
+      hessian_blocks<8>(m, n, pt, w, sum, hessian);
+      break;
+    case 10:
+      hessian_blocks<10>(m, n, pt, w, sum, hessian);
+      break;
+    case 12:
+      hessian_blocks<12>(m, n, pt, w, sum, hessian);
+      break;
+    default:
+      hessian_blocks<Eigen::Dynamic>(m, n, pt, w, sum, hessian);
+      break;
   }
   hessian.diagonal().array() += 2.0 * input_weight;
 }

@@ -1,6 +1,7 @@
 // The MPC with its default QP solver (qp::RateLimitedSolver, hot-started) against the dense
-// Goldfarb–Idnani solver on the same QPs, over the paper scenario closed loop and a scenario
-// where limits bind (10× stronger gust for 0.2 s): every checked step's applied tension equals
+// Goldfarb–Idnani solver on the same QPs, over the paper scenario closed loop and two where
+// limits bind (the paper's gust ×10 for 0.2 s, and scenarios/paper_disturbance_strong.yaml's
+// 8 kN along +x for 0.2 s): every checked step's applied tension equals
 // the dense answer, every step is KKT-certified, and the closed-loop metrics agree with a run
 // that uses the dense solver at a tight tolerance.
 #include <gtest/gtest.h>
@@ -69,12 +70,13 @@ class CheckedMpc final : public Controller {
   int step_ = 0;
 };
 
-sim::SimulationConfig scenario(double gust_scale, double gust_duration) {
+const Vector6 kPaperGust = (Vector6() << 55, 55, 550, 0, 0, 0).finished();
+
+sim::SimulationConfig scenario(const Vector6& gust, double gust_duration) {
   sim::SimulationConfig config;
   config.control_period = kPeriod;
   config.substeps = 10;
-  config.disturbances.push_back(
-      {2.0, gust_duration, gust_scale * (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  config.disturbances.push_back({2.0, gust_duration, gust});
   return config;
 }
 
@@ -83,10 +85,10 @@ void expect_close(double a, double b, double relative, const char* what) {
       << what << ": " << a << " vs " << b;
 }
 
-void run_and_compare(double gust_scale, double gust_duration, double duration) {
+void run_and_compare(const Vector6& gust, double gust_duration, double duration) {
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());
-  sim::SimulationConfig config = scenario(gust_scale, gust_duration);
+  sim::SimulationConfig config = scenario(gust, gust_duration);
   config.duration = duration;
 
   MpcController fast(robot, MpcSettings{}, kPeriod);
@@ -112,9 +114,9 @@ void run_and_compare(double gust_scale, double gust_duration, double duration) {
   const sim::Metrics a = sim::compute_metrics(run.record, kPeriod);
   const sim::Metrics b = sim::compute_metrics(reference.record, kPeriod);
   std::printf(
-      "gust x%.0f: %d checked steps, max |dtau|/tau %.2e, max KKT %.2e, max iterations %d; "
+      "gust |f| %.0f N: %d checked steps, max |dtau|/tau %.2e, max KKT %.2e, max iterations %d; "
       "e_trans max %.4e / %.4e m, rms %.4e / %.4e; energy %.6g / %.6g J\n",
-      gust_scale, checked.checked, checked.max_tau_difference, checked.max_kkt,
+      gust.head<3>().norm(), checked.checked, checked.max_tau_difference, checked.max_kkt,
       checked.max_iterations, a.max_translation_error, b.max_translation_error,
       a.rms_translation_error, b.rms_translation_error, a.energy, b.energy);
   expect_close(a.max_translation_error, b.max_translation_error, 1e-3, "max e_trans");
@@ -127,10 +129,40 @@ void run_and_compare(double gust_scale, double gust_duration, double duration) {
   expect_close(a.energy, b.energy, 1e-3, "energy");
 }
 
-TEST(MpcRealtime, PaperScenarioMatchesTheDenseSolver) { run_and_compare(1.0, 0.1, 3.0); }
+TEST(MpcRealtime, PaperScenarioMatchesTheDenseSolver) { run_and_compare(kPaperGust, 0.1, 3.0); }
 
 TEST(MpcRealtime, StrongGustWhereLimitsBindMatchesTheDenseSolver) {
-  run_and_compare(10.0, 0.2, 3.0);
+  run_and_compare(10.0 * kPaperGust, 0.2, 3.0);
+}
+
+TEST(MpcRealtime, CommittedStrongScenarioMatchesTheDenseSolver) {
+  run_and_compare((Vector6() << 8000, 0, 0, 0, 0, 0).finished(), 0.2, 3.0);
+}
+
+TEST(MpcRealtime, FirstStepAfterResetIsHotStarted) {
+  // reset() solves the initial QP once (set-up), so the first step at the same state changes
+  // no constraint of the working set; without the warm-up a cold start changes about 22.
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  const trajectory::TrajectorySample start = ref.sample(0.0);
+  const PlatformState state = test::state_at(start.pose, start.velocity);
+  for (MpcQpSolver solver : {MpcQpSolver::rate_limited, MpcQpSolver::dense}) {
+    MpcSettings settings;
+    settings.solver = solver;
+    MpcController mpc(robot, settings, kPeriod);
+    mpc.reset(0.0, state, ref);
+    ASSERT_EQ(mpc.last_result().status, qp::Status::solved);
+    const VectorX warm_up = mpc.last_result().x;
+    VectorX tau(8);
+    ControlDiagnostics d;
+    mpc.step(0.0, state, ref, tau, d);
+    EXPECT_EQ(d.qp_status, qp::Status::solved);
+    // (The dual dense solver re-adds its working set from the guess; its count is not 0.)
+    if (solver == MpcQpSolver::rate_limited) {
+      EXPECT_EQ(d.qp_iterations, 0);
+    }
+    EXPECT_LT((mpc.last_result().x - warm_up).lpNorm<Eigen::Infinity>(), 1e-6 * 1e4);
+  }
 }
 
 }  // namespace

@@ -53,6 +53,8 @@ class MpcController final : public Controller {
                 double control_period);
   ~MpcController() override;
   std::string_view name() const override { return "mpc"; }
+  //! Start-up tension (see set_previous_tensions), then one warm-up solve of the QP at (t0,
+  //! state) so that the first step() is hot-started; its answer is not applied.
   void reset(double t0, const PlatformState& state,
              const trajectory::Trajectory& reference) override;
   void step(double t, const PlatformState& state, const trajectory::Trajectory& reference,

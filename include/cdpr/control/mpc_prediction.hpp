@@ -112,11 +112,11 @@ class CondensedPrediction {
  private:
   int num_inputs_, horizon_;
   DiscreteModel model_;
-  std::vector<MpcInputMatrix> markov_;   //!< P_k = A^k·B
-  MpcInputMatrix markov_all_;            //!< [P_0 … P_{N−1}] side by side (12×N·m)
-  MpcInputMatrix weighted_all_;          //!< [2·K_Y·P_0 …] (hessian scratch)
-  MatrixX markov_t_all_;                 //!< [P_0ᵀ … P_{N−1}ᵀ] side by side (m×12·N, scratch)
-  MatrixX block_sum_;                    //!< m×m accumulator (hessian scratch)
+  std::vector<MpcInputMatrix> markov_;  //!< P_k = A^k·B
+  MpcInputMatrix markov_all_;           //!< [P_0 … P_{N−1}] side by side (12×N·m)
+  MpcInputMatrix weighted_all_;         //!< [2·K_Y·P_0 …] (hessian scratch)
+  MatrixX markov_t_all_;  //!< [P_0ᵀ … P_{N−1}ᵀ] side by side (m×12·N, scratch)
+  MatrixX block_sum_;     //!< m×m accumulator (hessian scratch)
   MpcState costate_ = MpcState::Zero();  //!< q_j of the gradient recursion
 };
 
