@@ -18,7 +18,6 @@
 #include <ctime>
 #include <vector>
 
-#include "control/mpc_test_support.hpp"
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
@@ -26,6 +25,7 @@
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
+#include "control/mpc_test_support.hpp"
 
 namespace {
 
@@ -110,8 +110,7 @@ const Recording& recording(int strong, std::shared_ptr<const model::RobotModel> 
   config.substeps = 10;
   config.duration = duration;
   if (strong)
-    config.disturbances.push_back(
-        {gust_start, 0.2, (Vector6() << 8000, 0, 0, 0, 0, 0).finished()});
+    config.disturbances.push_back({gust_start, 0.2, (Vector6() << 8000, 0, 0, 0, 0, 0).finished()});
   else
     config.disturbances.push_back(
         {gust_start, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});

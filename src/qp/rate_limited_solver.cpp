@@ -80,8 +80,7 @@ struct RateLimitedSolver::Impl {
     for (VectorX* v : {&x, &G, &p, &dz, &rg, &lbv, &ubv, &lAv, &uAv, &lo, &hi, &off, &yb, &yr,
                        &guess_x, &last_x})
       v->setZero(n);
-    for (Eigen::VectorXi* v :
-         {&bstate, &rstate, &seg, &guess_b, &guess_r, &last_b, &last_r})
+    for (Eigen::VectorXi* v : {&bstate, &rstate, &seg, &guess_b, &guess_r, &last_b, &last_r})
       v->setZero(n);
     for (Eigen::VectorXi* v : {&canon_chain, &canon_first, &canon_last, &canon_pos, &var_chain,
                                &var_first, &var_last, &var_index})
@@ -459,7 +458,8 @@ struct RateLimitedSolver::Impl {
   //! else by conjugate gradients preconditioned with the factor, refactorising when they do
   //! not converge within kMaxPcgIterations. False on a numerical failure.
   bool solve_reduced(const VectorX& rhs, bool want_exact) {
-    const double tolerance = kSolveTolerance * std::max(dual_scale, rhs.head(nv).lpNorm<Eigen::Infinity>());
+    const double tolerance =
+        kSolveTolerance * std::max(dual_scale, rhs.head(nv).lpNorm<Eigen::Infinity>());
     if (rhs.head(nv).lpNorm<Eigen::Infinity>() <= tolerance) {
       sol.head(nv).setZero();
       return true;
