@@ -2,7 +2,8 @@
 # Fuzzes the YAML loaders (robot and scenario files) with libFuzzer + ASan + UBSan for a bounded
 # time and exits non-zero on any finding: a crash, a sanitizer report, a leak, an exception other
 # than cdpr::InputError, a multi-line error message, a hang (> 5 s per input) or > 2 GB of memory.
-#   FUZZ_SECONDS   total fuzzing time, shared by the targets (default 60)
+#   FUZZ_SECONDS   total fuzzing time, shared by the targets (default 60; concurrent when there
+#                  is a core per target)
 #   FUZZ_BUILD     build folder (default build-fuzz)
 # Findings are kept in $FUZZ_BUILD/findings/ (reproduce: $FUZZ_BUILD/fuzz/TARGET FILE).
 set -euo pipefail
@@ -29,31 +30,55 @@ cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 
 findings="$build/findings"
 mkdir -p "$findings"
-status=0
-for target in "${targets[@]}"; do
-  corpus="$build/corpus/$target"
+
+# The targets run at once when there is a core for each (half the wall time), else in turn.
+parallel=$(( $(nproc) >= ${#targets[@]} ? 1 : 0 ))
+
+run_target() {
+  local target=$1 corpus="$build/corpus/$1" log="$build/$1.log" seeds=() dir
   mkdir -p "$corpus"
   case $target in
     robot_file_fuzz) seeds=(fuzz/corpus/robot robots) ;;
     scenario_file_fuzz) seeds=(fuzz/corpus/scenario scenarios) ;;
   esac
   for dir in "${seeds[@]}"; do cp -f "$dir"/*.yaml "$corpus"/ 2>/dev/null || true; done
-  log="$build/$target.log"
   echo "== $target: ${per_target} s on $(ls "$corpus" | wc -l) inputs"
-  set +e
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/fuzz/$target" "$corpus" -dict=fuzz/yaml.dict -max_total_time="$per_target" \
     -timeout=5 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
     -artifact_prefix="$findings/$target-" >"$log" 2>&1
-  rc=$?
-  set -e
+}
+
+report() {
+  local target=$1 rc=$2 log="$build/$1.log"
+  echo "== $target"
   grep -E "^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)|^#[0-9]+.*DONE" \
     "$log" || true
-  if [ $rc -ne 0 ]; then
+  if [ "$rc" -ne 0 ]; then
     echo "fuzz.sh: $target found a problem (exit $rc); log: $root/$log" >&2
     grep -E "ERROR|SUMMARY|terminate|Test unit written" "$log" | head -20 >&2 || true
-    status=1
+    return 1
   fi
-done
+}
+
+status=0
+if (( parallel )); then
+  pids=()
+  for target in "${targets[@]}"; do
+    run_target "$target" &
+    pids+=($!)
+  done
+  for i in "${!targets[@]}"; do
+    rc=0
+    wait "${pids[$i]}" || rc=$?
+    report "${targets[$i]}" "$rc" || status=1
+  done
+else
+  for target in "${targets[@]}"; do
+    rc=0
+    run_target "$target" || rc=$?
+    report "$target" "$rc" || status=1
+  done
+fi
 exit $status

@@ -27,8 +27,10 @@ echo "== Sanitizer build (ASan + UBSan) and tests"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
   -DCDPR_SANITIZE=ON -DCDPR_NATIVE=OFF -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-sanitize -j "$jobs"
+# MpcRealtime.* replay whole closed loops against the dense solver (≈ 150 s each under ASan):
+# they check numbers, which the Release run above does; the sanitizer run keeps every other test.
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E '^MpcRealtime\.'
 
 if [ -f scripts/fuzz.sh ]; then
   echo "== Fuzzing the YAML loaders"
