@@ -62,23 +62,16 @@ report() {
   fi
 }
 
-status=0
+# Start each target (in the background when they run at once), collect the exit codes, report.
+pids=() codes=()
+for i in "${!targets[@]}"; do
+  run_target "${targets[$i]}" &
+  pids[i]=$!
+  if (( ! parallel )); then codes[i]=0; wait "${pids[i]}" || codes[i]=$?; fi
+done
 if (( parallel )); then
-  pids=()
-  for target in "${targets[@]}"; do
-    run_target "$target" &
-    pids+=($!)
-  done
-  for i in "${!targets[@]}"; do
-    rc=0
-    wait "${pids[$i]}" || rc=$?
-    report "${targets[$i]}" "$rc" || status=1
-  done
-else
-  for target in "${targets[@]}"; do
-    rc=0
-    run_target "$target" || rc=$?
-    report "$target" "$rc" || status=1
-  done
+  for i in "${!targets[@]}"; do codes[i]=0; wait "${pids[i]}" || codes[i]=$?; done
 fi
+status=0
+for i in "${!targets[@]}"; do report "${targets[$i]}" "${codes[i]}" || status=1; done
 exit $status
