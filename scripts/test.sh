@@ -6,13 +6,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
+# Each stage's header says how long the run has taken so far (CI's budget is 20 min on 2 cores).
+stage() { echo "== $1 (at $((SECONDS / 60))m$((SECONDS % 60))s)"; }
 
-echo "== Release build and tests"
+stage "Release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
-echo "== Install, then build the examples against it with find_package(cdpr)"
+stage "Install, then build the examples against it with find_package(cdpr)"
 prefix=$(mktemp -d)
 cmake --install build --prefix "$prefix" >/dev/null
 cmake -S examples -B build/examples -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
@@ -21,7 +23,7 @@ build/examples/01_inspect_pose robots/hephaestus_standin.yaml
 build/examples/02_simulate_scenario scenarios/paper_disturbance.yaml smc
 rm -rf "$prefix"
 
-echo "== Sanitizer build (ASan + UBSan) and tests"
+stage "Sanitizer build (ASan + UBSan) and tests"
 # Portable code paths (no -march=native) at -O1 with line tables: what ASan recommends, and
 # the build that also checks cdpr without AVX.
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
@@ -33,6 +35,7 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E '^MpcRealtime\.'
 
 if [ -f scripts/fuzz.sh ]; then
-  echo "== Fuzzing the YAML loaders"
+  stage "Fuzzing the YAML loaders"
   bash scripts/fuzz.sh
 fi
+stage "done"

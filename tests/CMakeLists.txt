@@ -22,6 +22,9 @@ function(cdpr_add_layer_tests layer)
   endif()
   add_executable(cdpr_${layer}_tests ${sources})
   target_link_libraries(cdpr_${layer}_tests PRIVATE cdpr_test_support ${ARG_LIBS})
+  # Every test file parses GoogleTest and Eigen (about a quarter of its compile time): once per
+  # test program instead.
+  target_precompile_headers(cdpr_${layer}_tests PRIVATE <gtest/gtest.h> <Eigen/Dense>)
   cdpr_set_warnings(cdpr_${layer}_tests)
   gtest_discover_tests(cdpr_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endfunction()
