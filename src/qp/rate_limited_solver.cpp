@@ -317,12 +317,12 @@ struct RateLimitedSolver::Impl {
       column = column_sum.data();
     }
     double* out = Mr.col(v).data();
-    const int* first = var_index.data();
-    for (int u = begin; u < end; ++u) out[u] = column[first[u]];
-    if (nv_multi == 0) return;
-    for (int u = begin; u < end; ++u)
-      for (int k = var_first(u) + 1, j = first[u] + m; k <= var_last(u); ++k, j += m)
-        out[u] += column[j];
+    if (nv_multi == 0) {
+      const int* first = var_index.data();
+      for (int u = begin; u < end; ++u) out[u] = column[first[u]];
+    } else {
+      for (int u = begin; u < end; ++u) out[u] = gather(column, u);
+    }
   }
 
   //! Factorises Mr afresh. False when it is not (numerically) positive definite.
