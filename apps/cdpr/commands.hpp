@@ -6,7 +6,8 @@
 
 namespace cdpr::sim {
 struct SimulationProgress;
-}
+struct Metrics;
+}  // namespace cdpr::sim
 
 namespace cdpr::cli {
 
@@ -50,6 +51,10 @@ namespace cdpr::cli {
 //! `force` is not set (the caller then exits with kExitBadInput without running anything).
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force);
+
+//! Prints each sim::run_warnings line of a finished run as "cdpr: warning: FILE: CONTROLLER: …".
+void print_run_warnings(const std::string& scenario_file, const std::string& controller,
+                        const sim::Metrics& metrics, double control_period);
 
 //! Exit statuses.
 inline constexpr int kExitOk = 0;

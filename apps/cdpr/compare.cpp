@@ -82,6 +82,7 @@ int run_compare(const CompareArgs& args) {
     if (!args.quiet) options.on_progress = print_progress;
     runs.push_back(io::run_scenario(scenario, name, options));
     io::write_run((fs::path(args.out) / name).string(), runs.back());
+    print_run_warnings(args.scenario, name, runs.back().metrics, scenario.simulation.control_period);
     if (runs.back().result.status != sim::SimulationStatus::completed) {
       all_complete = false;
       std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", name.c_str(),

@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/sim/run_warnings.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "commands.hpp"
 
@@ -14,10 +15,18 @@ void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
                p.duration, p.wall_seconds);
 }
 
+void cdpr::cli::print_run_warnings(const std::string& scenario_file, const std::string& controller,
+                                   const cdpr::sim::Metrics& metrics, double control_period) {
+  for (const std::string& line : cdpr::sim::run_warnings(metrics, control_period))
+    std::fprintf(stderr, "cdpr: warning: %s: %s: %s\n", scenario_file.c_str(), controller.c_str(),
+                 line.c_str());
+}
+
 int main(int argc, char** argv) {
   using namespace cdpr::cli;
   CLI::App app{"cdpr: model, simulate and control cable-driven parallel robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "cdpr " CDPR_VERSION);  // the CMake project version
 
   InspectArgs inspect;
   auto* cmd_inspect = app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
@@ -43,13 +52,15 @@ int main(int argc, char** argv) {
   cmd_cmp->add_flag("--quiet", compare.quiet, "no progress on stderr");
   cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
   bool no_figures = false;
-  cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
+  cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and report.md (runs, metrics.csv, scenario.json only)");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // A bad argument is a bad input like a bad file: one line, exit 2.

@@ -64,6 +64,8 @@ int run_simulate(const SimulateArgs& args) {
   const io::RunOutput run = io::run_scenario(scenario, args.controller, options);
   io::write_run(args.out, run);
   if (dump) dump->close();
+  print_run_warnings(args.scenario, args.controller, run.metrics,
+                     scenario.simulation.control_period);
   if (run.result.status != sim::SimulationStatus::completed) {
     std::fprintf(stderr,
                  "cdpr: %s: %s stopped at t = %g s: %s (partial results in %s, marked "

@@ -93,6 +93,11 @@ std::string metrics_json(const sim::Metrics& m, const sim::SimulationResult& res
   j["control_time_us"] = {{"median", m.control_time_us.median},
                           {"p99", m.control_time_us.p99},
                           {"max", m.control_time_us.max}};
+  // Steps on the tension limits (see sim::SaturationCounts): a run can complete with its
+  // tensions banging between τmin and τmax, and these say so.
+  j["tension_fallback_steps"] = m.saturation.tension_fallback;
+  j["clipped_steps"] = m.saturation.clipped;
+  j["saturated_steps"] = m.saturation.saturated;
   j["status"] = std::string(sim::to_string(result.status));
   j["complete"] = result.status == sim::SimulationStatus::completed;
   j["stop_time"] = result.stop_time;

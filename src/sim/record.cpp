@@ -49,6 +49,26 @@ TimeStatistics time_statistics(std::vector<double> samples_us) {
   return stats;
 }
 
+double SaturationCounts::saturated_fraction() const {
+  return samples == 0 ? 0.0 : static_cast<double>(saturated) / static_cast<double>(samples);
+}
+
+namespace {
+
+SaturationCounts count_saturation(const std::vector<control::ControlDiagnostics>& diagnostics) {
+  SaturationCounts counts;
+  counts.samples = diagnostics.size();
+  for (const control::ControlDiagnostics& d : diagnostics) {
+    const bool fell_back = d.tension_case != tension::TensionCase::exact;
+    counts.tension_fallback += fell_back;
+    counts.clipped += d.clipped;
+    counts.saturated += fell_back || d.clipped;
+  }
+  return counts;
+}
+
+}  // namespace
+
 Metrics compute_metrics(const Record& record, double control_period) {
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     throw ArgumentError("compute_metrics: control_period must be positive, got " +
@@ -57,7 +77,8 @@ Metrics compute_metrics(const Record& record, double control_period) {
   const std::size_t n = record.size();
   if (n == 0) return metrics;
   if (record.error_translation.size() != n || record.error_rotation.size() != n ||
-      record.tensions.size() != n || record.length_rates.size() != n)
+      record.tensions.size() != n || record.length_rates.size() != n ||
+      record.diagnostics.size() != n)
     throw ArgumentError("compute_metrics: the record's series have different lengths");
 
   double sum_trans2 = 0.0, sum_rot2 = 0.0;
@@ -97,6 +118,7 @@ Metrics compute_metrics(const Record& record, double control_period) {
   if (n >= 2)
     metrics.max_rms_tension_rate = std::sqrt(sum_rate2.maxCoeff() / static_cast<double>(n - 1));
   metrics.control_time_us = time_statistics(record.control_time_us);
+  metrics.saturation = count_saturation(record.diagnostics);
   return metrics;
 }
 

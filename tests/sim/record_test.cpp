@@ -48,6 +48,24 @@ TEST(Metrics, HandMadeSeries) {
   EXPECT_DOUBLE_EQ(m.control_time_us.max, 5.0);
 }
 
+TEST(Metrics, CountsTheStepsWhereTheTensionsSaturated) {
+  Record r = hand_made_record();
+  r.resize(5);
+  // Step 0 exact; 1 fallback; 2 clipped; 3 failed and clipped; 4 exact.
+  r.diagnostics[1].tension_case = tension::TensionCase::fallback;
+  r.diagnostics[2].clipped = true;
+  r.diagnostics[3].tension_case = tension::TensionCase::failed;
+  r.diagnostics[3].clipped = true;
+  const Metrics m = compute_metrics(r, 0.5);
+  EXPECT_EQ(m.saturation.samples, 5u);
+  EXPECT_EQ(m.saturation.tension_fallback, 2u);
+  EXPECT_EQ(m.saturation.clipped, 2u);
+  EXPECT_EQ(m.saturation.saturated, 3u);  // steps 1, 2 and 3
+  EXPECT_DOUBLE_EQ(m.saturation.saturated_fraction(), 0.6);
+  // The hand-made series has no saturation at all.
+  EXPECT_EQ(compute_metrics(hand_made_record(), 0.5).saturation.saturated, 0u);
+}
+
 TEST(Metrics, SingleSampleHasNoRates) {
   Record r = hand_made_record();
   r.resize(1);
@@ -65,6 +83,9 @@ TEST(Metrics, RejectsABadPeriodAndRaggedSeries) {
   EXPECT_THROW(compute_metrics(r, 0.5), ArgumentError);
   r = hand_made_record();
   r.tensions[1] = Eigen::Vector3d(1.0, 2.0, 3.0);
+  EXPECT_THROW(compute_metrics(r, 0.5), ArgumentError);
+  r = hand_made_record();
+  r.diagnostics.pop_back();
   EXPECT_THROW(compute_metrics(r, 0.5), ArgumentError);
 }
 

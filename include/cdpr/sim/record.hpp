@@ -1,5 +1,6 @@
 #pragma once
 //! The time series of a closed-loop run, one row per control sample, and its metrics.
+#include <cstddef>
 #include <vector>
 
 #include "cdpr/control/controller.hpp"
@@ -30,7 +31,18 @@ struct TimeStatistics {
   double median = 0.0, p99 = 0.0, max = 0.0;  //!< µs
 };
 
-//! The contract's metrics (../shared/spec/interfaces.md, "metrics.json").
+//! How often the controller hit the tension limits instead of doing what it computed.
+struct SaturationCounts {
+  std::size_t samples = 0;           //!< control steps in the record
+  std::size_t tension_fallback = 0;  //!< steps whose tension distribution was not exact
+                                     //!< (TensionCase fallback or failed: Wτ ≠ f)
+  std::size_t clipped = 0;           //!< steps where the safety net clipped τ into the limits
+  std::size_t saturated = 0;         //!< steps with either of the two
+  //! saturated / samples (0 for no samples).
+  double saturated_fraction() const;
+};
+
+//! The contract's metrics (docs/interfaces.md, "metrics.json").
 struct Metrics {
   double max_translation_error = 0.0, rms_translation_error = 0.0;  //!< m
   double max_rotation_error = 0.0, rms_rotation_error = 0.0;        //!< rad
@@ -39,6 +51,7 @@ struct Metrics {
   double max_rms_tension_rate = 0.0;  //!< max_i RMS_k of that rate, N/s
   double energy = 0.0;                //!< Σ_k |l̇(k)ᵀτ(k)|·T, J
   TimeStatistics control_time_us;
+  SaturationCounts saturation;
 };
 
 Metrics compute_metrics(const Record& record, double control_period);

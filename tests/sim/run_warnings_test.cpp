@@ -1,0 +1,57 @@
+// The run warnings fire exactly from their documented thresholds on.
+#include "cdpr/sim/run_warnings.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cdpr::sim {
+namespace {
+
+SaturationCounts counts(std::size_t samples, std::size_t fallback, std::size_t clipped,
+                        std::size_t saturated) {
+  SaturationCounts c;
+  c.samples = samples;
+  c.tension_fallback = fallback;
+  c.clipped = clipped;
+  c.saturated = saturated;
+  return c;
+}
+
+TEST(RunWarnings, SaturationFromTheThresholdShareOn) {
+  EXPECT_EQ(saturation_warning(counts(0, 0, 0, 0)), "");
+  EXPECT_EQ(saturation_warning(counts(1000, 99, 0, 99)), "");  // 9.9 % < 10 %
+  const std::string at = saturation_warning(counts(1000, 100, 0, 100));
+  EXPECT_NE(at.find("100 of 1000 steps (10.0 %"), std::string::npos) << at;
+  // The case: PID+ with the paper's gains on a 91 kg robot.
+  const std::string pid = saturation_warning(counts(6993, 6985, 12, 6985));
+  EXPECT_NE(pid.find("6985 of 6993 steps (99.9 %"), std::string::npos) << pid;
+  EXPECT_NE(pid.find("fell back in 6985"), std::string::npos) << pid;
+  EXPECT_NE(pid.find("clipped 12"), std::string::npos) << pid;
+  EXPECT_EQ(pid.find('\n'), std::string::npos);
+}
+
+TEST(RunWarnings, StepTimeOnlyWhenTheMedianExceedsThePeriod) {
+  TimeStatistics t;
+  t.median = 999.0;
+  t.p99 = 5000.0;  // a slow tail alone is not a real-time failure
+  EXPECT_EQ(step_time_warning(t, 1e-3), "");
+  t.median = 1000.0;
+  EXPECT_EQ(step_time_warning(t, 1e-3), "");
+  t.median = 5012.0;
+  const std::string slow = step_time_warning(t, 1e-3);
+  EXPECT_NE(slow.find("5012 us"), std::string::npos) << slow;
+  EXPECT_NE(slow.find("1000 us"), std::string::npos) << slow;
+}
+
+TEST(RunWarnings, RunWarningsCollectsBoth) {
+  Metrics m;
+  EXPECT_TRUE(run_warnings(m, 1e-3).empty());
+  m.saturation = counts(10, 5, 0, 5);
+  m.control_time_us.median = 2000.0;
+  const std::vector<std::string> both = run_warnings(m, 1e-3);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_NE(both[0].find("saturated"), std::string::npos);
+  EXPECT_NE(both[1].find("real time"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cdpr::sim
