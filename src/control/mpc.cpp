@@ -32,7 +32,9 @@ namespace {
 
 void validate(const MpcSettings& s, double control_period) {
   const auto fail = [](const std::string& what) { throw ArgumentError("MpcSettings: " + what); };
-  if (s.horizon < 1) fail("horizon must be >= 1, got " + std::to_string(s.horizon));
+  // B's pose rows are zero (τ changes the velocity first), so with one step the predicted pose
+  // does not depend on τ₀ and the pose weight cannot act: at least two steps.
+  if (s.horizon < 2) fail("horizon must be >= 2, got " + std::to_string(s.horizon));
   if (s.warm_start_shift < 0 || s.warm_start_shift >= s.horizon)
     fail("warm_start_shift must be in [0, horizon), got " + std::to_string(s.warm_start_shift));
   if (!s.weight_pose.allFinite() || (s.weight_pose.array() < 0.0).any())

@@ -59,6 +59,8 @@ TEST(Mpc, RejectsBadSettings) {
   MpcSettings s;
   s.horizon = 0;
   EXPECT_THROW((MpcController(robot, s, kPeriod)), ArgumentError);
+  s.horizon = 1;  // the pose one step ahead does not depend on the tensions
+  EXPECT_THROW((MpcController(robot, s, kPeriod)), ArgumentError);
   s = {};
   s.weight_tension = 0.0;
   EXPECT_THROW((MpcController(robot, s, kPeriod)), ArgumentError);

@@ -18,7 +18,7 @@ enum class MpcQpSolver {
 };
 
 struct MpcSettings {
-  int horizon = 20;                                   //!< N
+  int horizon = 20;  //!< N >= 2 (the pose one step ahead does not depend on τ₀)
   Vector6 weight_pose = Vector6::Constant(6.0e9);     //!< diagonal of K_Y on pose errors
   Vector6 weight_velocity = Vector6::Constant(1e-2);  //!< diagonal of K_Y on velocity errors
   double weight_tension = 2.0e-5;                     //!< K_U = weight_tension · I
