@@ -1,13 +1,16 @@
-// Scenario files (contract: ../shared/spec/interfaces.md "Scenario file"). Every field is read
+// Scenario files (contract: docs/interfaces.md "Scenario file"). Every field is read
 // and range-checked here, so a run never starts from a half-valid file; the robot file is
 // delegated to load_robot and keeps its own name in its errors.
 #include "cdpr/io/scenario_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <utility>
 
+#include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/io/robot_file.hpp"
 #include "yaml_util.hpp"
 
@@ -16,11 +19,21 @@ namespace {
 
 using namespace detail;
 
+constexpr long long kMinHorizon = 2;      // see read_mpc
 constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
 // The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
 constexpr long long kMaxMpcVariables = 2000;
 // The record and timeseries.csv hold every control sample (about 1 kB each with the CSV text).
 constexpr double kMaxControlSamples = 1e6;
+// A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
+constexpr double kMaxPolePeriodProduct = 2.0;
+
+// A time for a message: six significant digits are enough to see it (5.02678 s, not 5.0267799…).
+std::string rounded(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", seconds);
+  return text;
+}
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -68,10 +81,47 @@ std::string resolve_robot_path(const YAML::Node& node, const std::string& scenar
   return resolved.lexically_normal().string();
 }
 
+// The trajectory field whose limit sets the run's length: the one whose tenfold value shortens
+// the run most (the hold when it is longer than the motion). A too-long run is that field's
+// error, so the message names what the user must change.
+std::string longest_run_field(const trajectory::LineTrajectoryConfig& config) {
+  const double motion = trajectory::LineTrajectory(config).motion_duration();
+  if (config.hold > motion) return "trajectory.hold";
+  struct Candidate {
+    const char* field;
+    double trajectory::ProfileLimits::*limit;
+    bool rotation;
+  };
+  const Candidate candidates[] = {
+      {"trajectory.max_velocity", &trajectory::ProfileLimits::max_velocity, false},
+      {"trajectory.max_acceleration", &trajectory::ProfileLimits::max_acceleration, false},
+      {"trajectory.max_jerk", &trajectory::ProfileLimits::max_jerk, false},
+      {"trajectory.max_angular_velocity", &trajectory::ProfileLimits::max_velocity, true},
+      {"trajectory.max_angular_acceleration", &trajectory::ProfileLimits::max_acceleration, true},
+      {"trajectory.max_angular_jerk", &trajectory::ProfileLimits::max_jerk, true},
+  };
+  std::string best = "trajectory.max_velocity";
+  double best_motion = motion;
+  for (const Candidate& c : candidates) {
+    trajectory::LineTrajectoryConfig faster = config;
+    trajectory::ProfileLimits& limits = c.rotation ? faster.rotation_limits : faster.limits;
+    if (c.rotation && limits.max_velocity == 0.0) continue;  // unset: the linear limits apply
+    limits.*c.limit *= 10.0;
+    double shorter = motion;
+    try {
+      shorter = trajectory::LineTrajectory(faster).motion_duration();
+    } catch (const ArgumentError&) {
+      continue;
+    }
+    if (shorter < best_motion) best = c.field, best_motion = shorter;
+  }
+  return best;
+}
+
 // The trajectory must be one LineTrajectory accepts, with a finite duration that the run can
 // record: a config it refuses (huge distances overflow the profile) is the file's error.
-void check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryConfig& config,
-                      double control_period, const std::string& file) {
+double check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryConfig& config,
+                        double control_period, const std::string& file) {
   double duration = 0.0;
   try {
     duration = trajectory::LineTrajectory(config).duration();
@@ -83,13 +133,19 @@ void check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryCo
     fail(node, "trajectory", "a motion of non-finite duration",
          "limits giving a finite motion time", file);
   const double samples = duration / control_period;
-  if (!(samples <= kMaxControlSamples))
-    fail(node, "control_period",
-         format_number(control_period) + " s for a " + format_number(duration) + " s run (" +
-             format_number(std::floor(samples)) + " samples)",
-         "at most " + format_number(kMaxControlSamples) +
-             " control samples (trajectory duration / control_period)",
+  if (!(samples <= kMaxControlSamples)) {
+    const std::string field = longest_run_field(config);
+    const std::string key = field.substr(field.find('.') + 1);
+    const YAML::Node at = optional(node, key);
+    fail(at.IsDefined() ? at : node, field,
+         describe(at) + ", which makes a " + rounded(duration) + " s run (" +
+             format_number(std::floor(samples)) + " control samples at control_period " +
+             format_number(control_period) + " s)",
+         "a value giving at most " + format_number(kMaxControlSamples) +
+             " control samples (raise a limit, shorten the hold, or lengthen control_period)",
          file);
+  }
+  return duration;
 }
 
 trajectory::LineTrajectoryConfig read_trajectory(const YAML::Node& node, const std::string& file) {
@@ -153,22 +209,107 @@ std::vector<sim::Disturbance> read_disturbances(const YAML::Node& node, const st
   return out;
 }
 
-control::PidPlusGains read_pid_plus(const YAML::Node& node, const std::string& file,
-                                    Eigen::Index cables) {
+// A disturbance that starts at or after the run's last sample never acts: the run would silently
+// be one without it, so it is the file's error.
+void check_disturbances_within_run(const YAML::Node& node,
+                                   const std::vector<sim::Disturbance>& disturbances,
+                                   double run_end, const std::string& file) {
+  for (std::size_t i = 0; i < disturbances.size(); ++i) {
+    if (disturbances[i].start < run_end) continue;
+    const YAML::Node start = node[i]["start"];
+    fail(start, child_path(index_path("disturbances", i), "start"),
+         format_number(disturbances[i].start) + " s",
+         "a start before the run's end at t = " + rounded(run_end) +
+             " s (trajectory motion + hold); a later disturbance would never act",
+         file);
+  }
+}
+
+// The optional divergence guard: {translation: m, rotation: rad}, both > 0.
+void read_divergence(const YAML::Node& node, sim::SimulationConfig& config,
+                     const std::string& file) {
+  const std::string path = "divergence";
+  check_keys(node, {"translation", "rotation"}, path, file);
+  if (const YAML::Node t = optional(node, "translation"); t.IsDefined())
+    config.divergence_translation =
+        read_number_at_least(t, child_path(path, "translation"), file, 0.0, true, "m");
+  if (const YAML::Node r = optional(node, "rotation"); r.IsDefined())
+    config.divergence_rotation =
+        read_number_at_least(r, child_path(path, "rotation"), file, 0.0, true, "rad");
+}
+
+// PID+ as the wanted response of its softest mode (control/pid_plus_tuning.hpp), converted with
+// the robot's M and W at the trajectory's start pose.
+control::PidPlusResponse read_pid_plus_response(const YAML::Node& node, const std::string& file) {
   const std::string path = "controllers.pid_plus";
-  check_keys(node, {"kp", "ki", "kd"}, path, file);
+  control::PidPlusResponse r;
+  r.natural_frequency = read_positive(node, "natural_frequency", path, file, "rad/s");
+  r.damping_ratio = read_positive(node, "damping_ratio", path, file, "dimensionless");
+  if (const YAML::Node n = optional(node, "integral_ratio"); n.IsDefined()) {
+    const std::string field = child_path(path, "integral_ratio");
+    r.integral_ratio = read_number_at_least(n, field, file, 0.0, false, "dimensionless");
+    // Routh–Hurwitz of s³ + 2ζω s² + ω² s + rω³: stable only for r < 2ζ.
+    if (!(r.integral_ratio < 2.0 * r.damping_ratio))
+      fail(n, field,
+           "a number in [0, 2*damping_ratio) = [0, " + format_number(2.0 * r.damping_ratio) +
+               ") (above it the integral action destabilises the loop)",
+           file);
+  }
+  return r;
+}
+
+void read_pid_plus(const YAML::Node& node, const std::string& file, const model::RobotModel& robot,
+                   const PoseVector& start, double control_period, Scenario& sc) {
+  const std::string path = "controllers.pid_plus";
+  check_keys(node, {"kp", "ki", "kd", "natural_frequency", "damping_ratio", "integral_ratio"}, path,
+             file);
+  const bool response_form = optional(node, "natural_frequency").IsDefined() ||
+                             optional(node, "damping_ratio").IsDefined() ||
+                             optional(node, "integral_ratio").IsDefined();
+  if (response_form) {
+    for (const char* key : {"kp", "ki", "kd"})
+      if (const YAML::Node n = optional(node, key); n.IsDefined())
+        fail(n, child_path(path, key), "a gain beside natural_frequency/damping_ratio",
+             "either kp, ki, kd or natural_frequency, damping_ratio[, integral_ratio]", file);
+    sc.pid_plus_response = read_pid_plus_response(node, file);
+    const model::PlatformPose pose = model::PlatformPose::from_vector(start);
+    double pole = 0.0;
+    try {
+      sc.pid_plus = control::pid_plus_gains_for_response(robot, pose, *sc.pid_plus_response);
+      pole = control::fastest_pole(robot, pose, *sc.pid_plus);
+    } catch (const ArgumentError& error) {
+      fail(node, path, std::string("a response it cannot convert (") + error.what() + ")",
+           "a start pose where every cable has a positive length and W is of full rank", file);
+    }
+    // The fastest pole is linear in ω_n: the largest ω_n the sampled loop can follow.
+    const double omega = sc.pid_plus_response->natural_frequency;
+    if (!(pole * control_period < kMaxPolePeriodProduct)) {
+      const double omega_max = omega * kMaxPolePeriodProduct / (pole * control_period);
+      fail(optional(node, "natural_frequency"), child_path(path, "natural_frequency"),
+           format_number(omega) + " rad/s, whose fastest pole is " + format_number(pole) +
+               " 1/s on this robot",
+           "at most " + format_number(omega_max) + " rad/s for damping_ratio " +
+               format_number(sc.pid_plus_response->damping_ratio) + " at control_period " +
+               format_number(control_period) + " s (the fastest pole must stay below 2/" +
+               "control_period; see docs/gains.md)",
+           file);
+    }
+    return;
+  }
+  const Eigen::Index cables = robot.num_cables();
   const std::string per_cable = "one per cable, m = " + std::to_string(cables);
   auto gain = [&](std::string_view key, const std::string& unit) {
     const YAML::Node n =
         require(node, key, path, file,
-                "a number >= 0 or a list of " + std::to_string(cables) + " (" + unit + ")");
+                "a number >= 0 or a list of " + std::to_string(cables) + " (" + unit +
+                    "), or natural_frequency and damping_ratio instead of kp, ki, kd");
     return read_gain(n, child_path(path, key), file, cables, 0.0, false, unit, per_cable);
   };
   control::PidPlusGains g;
   g.kp = gain("kp", "N/m");
   g.ki = gain("ki", "N/(m*s)");
   g.kd = gain("kd", "N*s/m");
-  return g;
+  sc.pid_plus = g;
 }
 
 control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& file) {
@@ -190,13 +331,20 @@ control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& fi
   return g;
 }
 
-control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file) {
+control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
   const std::string path = "controllers.mpc";
   check_keys(node,
              {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate"},
              path, file);
   control::MpcSettings s;
-  const std::string horizon_text = "an integer in [1, " + std::to_string(kMaxHorizon) + "] (steps)";
+  const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
+  // One rule, one message, whatever the value. At least 2: with the prediction's discretisation
+  // the pose one step ahead does not depend on τ₀, so a 1-step horizon cannot act on the pose.
+  const std::string horizon_text =
+      "an integer in [" + std::to_string(kMinHorizon) + ", " + std::to_string(max_horizon) +
+      "] (steps; at least " + std::to_string(kMinHorizon) +
+      " so that the tensions act on a predicted pose, at most " + std::to_string(kMaxMpcVariables) +
+      "/m for m = " + std::to_string(cables) + " cables: the dense QP has m*horizon variables)";
   const YAML::Node horizon = require(node, "horizon", path, file, horizon_text);
   const std::string horizon_field = child_path(path, "horizon");
   long long steps = 0;
@@ -205,7 +353,7 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file) {
   } catch (const InputError&) {
     fail(horizon, horizon_field, horizon_text, file);
   }
-  if (steps < 1 || steps > kMaxHorizon) fail(horizon, horizon_field, horizon_text, file);
+  if (steps < kMinHorizon || steps > max_horizon) fail(horizon, horizon_field, horizon_text, file);
   s.horizon = static_cast<int>(steps);
   s.weight_pose =
       read_gain6(require(node, "weight_pose", path, file, "a number > 0 or a list of 6"),
@@ -225,7 +373,7 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
                      1);
   check_keys(root,
              {"robot", "control_period", "trajectory", "disturbances", "controllers",
-              "tension_distribution"},
+              "tension_distribution", "divergence"},
              "", file);
   Scenario sc;
   sc.path = file;
@@ -248,9 +396,14 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   const YAML::Node trajectory_node =
       require(root, "trajectory", "", file, "a map with start, goal, max_velocity, ...");
   sc.trajectory = read_trajectory(trajectory_node, file);
-  check_trajectory(trajectory_node, sc.trajectory, sc.simulation.control_period, file);
-  if (const YAML::Node d = optional(root, "disturbances"); d.IsDefined())
+  const double run_end =
+      check_trajectory(trajectory_node, sc.trajectory, sc.simulation.control_period, file);
+  if (const YAML::Node d = optional(root, "disturbances"); d.IsDefined()) {
     sc.simulation.disturbances = read_disturbances(d, file);
+    check_disturbances_within_run(d, sc.simulation.disturbances, run_end, file);
+  }
+  if (const YAML::Node d = optional(root, "divergence"); d.IsDefined())
+    read_divergence(d, sc.simulation, file);
 
   if (const YAML::Node t = optional(root, "tension_distribution"); t.IsDefined()) {
     check_keys(t, {"wrench_weights"}, "tension_distribution", file);
@@ -266,20 +419,10 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   if (const YAML::Node c = optional(root, "controllers"); c.IsDefined()) {
     check_keys(c, {"pid_plus", "smc", "mpc"}, "controllers", file);
     if (const YAML::Node n = optional(c, "pid_plus"); n.IsDefined())
-      sc.pid_plus = read_pid_plus(n, file, sc.robot->num_cables());
+      read_pid_plus(n, file, *sc.robot, sc.trajectory.start, sc.simulation.control_period, sc);
     if (const YAML::Node n = optional(c, "smc"); n.IsDefined()) sc.smc = read_smc(n, file);
-    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined()) {
-      sc.mpc = read_mpc(n, file);
-      const long long cables = sc.robot->num_cables();
-      if (sc.mpc->horizon * cables > kMaxMpcVariables) {
-        const YAML::Node horizon = optional(n, "horizon");
-        fail(horizon, "controllers.mpc.horizon",
-             "an integer in [1, " + std::to_string(kMaxMpcVariables / cables) + "] for m = " +
-                 std::to_string(cables) + " cables (the dense MPC QP has m*horizon variables, " +
-                 "at most " + std::to_string(kMaxMpcVariables) + ")",
-             file);
-      }
-    }
+    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined())
+      sc.mpc = read_mpc(n, file, sc.robot->num_cables());
   }
   return sc;
 }

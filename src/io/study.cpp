@@ -120,10 +120,16 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                      {"hold", t.hold},
                      {"duration", trajectory_duration}};
   nlohmann::ordered_json c = nlohmann::ordered_json::object();
-  if (s.pid_plus)
+  if (s.pid_plus) {
     c["pid_plus"] = {{"kp", to_list(s.pid_plus->kp)},
                      {"ki", to_list(s.pid_plus->ki)},
                      {"kd", to_list(s.pid_plus->kd)}};
+    if (s.pid_plus_response) {  // the gains above were converted from these (docs/gains.md)
+      c["pid_plus"]["natural_frequency"] = s.pid_plus_response->natural_frequency;
+      c["pid_plus"]["damping_ratio"] = s.pid_plus_response->damping_ratio;
+      c["pid_plus"]["integral_ratio"] = s.pid_plus_response->integral_ratio;
+    }
+  }
   if (s.smc)
     c["smc"] = {{"ce", to_list(s.smc->ce)},
                 {"cd", to_list(s.smc->cd)},

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cdpr/core/error.hpp"
@@ -274,6 +275,82 @@ TEST_F(ScenarioFileTest, MalformedFieldsAreNamed) {
       }
     }
   }
+}
+
+// Field and expected text of the InputError that loading `path` throws ("" when it loads).
+std::pair<std::string, std::string> refusal(const std::string& path) {
+  try {
+    load_scenario(path);
+  } catch (const InputError& e) {
+    return {e.field(), e.expected()};
+  }
+  return {};
+}
+
+TEST_F(ScenarioFileTest, ADisturbanceAfterTheRunsEndIsRefused) {
+  // hold 0: the run ends with the motion, 1.3 + sqrt(1.25)/0.3 = 5.027 s.
+  const std::string no_hold = edited("  hold: 1.0", "  hold: 0");
+  std::string late = no_hold;
+  late.replace(late.find("  - start: 2.0"), 14, "  - start: 5.1");
+  try {
+    load_scenario(write(late));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "disturbances[0].start") << e.what();
+    EXPECT_EQ(e.value(), "5.1 s");
+    EXPECT_NE(e.expected().find("run's end at t = 5.02"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 11);
+  }
+  // Just before the end it still acts on the last samples, so it is accepted.
+  std::string in_time = no_hold;
+  in_time.replace(in_time.find("  - start: 2.0"), 14, "  - start: 5.0");
+  EXPECT_DOUBLE_EQ(load_scenario(write(in_time)).simulation.disturbances[0].start, 5.0);
+}
+
+TEST_F(ScenarioFileTest, OneHorizonRuleWithOneMessage) {
+  // m = 8: at most 2000/8 = 250 steps; at least 2 (the pose one step ahead ignores τ₀).
+  std::string expected;
+  for (const char* bad : {"0", "1", "251", "500", "2.5", "-3"}) {
+    SCOPED_TRACE(bad);
+    const auto [field, text] =
+        refusal(write(edited("    horizon: 20", std::string("    horizon: ") + bad)));
+    EXPECT_EQ(field, "controllers.mpc.horizon");
+    if (expected.empty()) expected = text;
+    EXPECT_EQ(text, expected);
+  }
+  EXPECT_NE(expected.find("[2, 250]"), std::string::npos) << expected;
+  EXPECT_EQ(load_scenario(write(edited("    horizon: 20", "    horizon: 2"))).mpc->horizon, 2);
+  EXPECT_EQ(load_scenario(write(edited("    horizon: 20", "    horizon: 250"))).mpc->horizon, 250);
+}
+
+TEST_F(ScenarioFileTest, ATooLongRunNamesTheFieldThatMakesItLong) {
+  // 1.118 m at 1e-4 m/s: about 11000 s, 1.1e7 samples at 1 ms.
+  const std::string slow = write(edited("  max_velocity: 0.3", "  max_velocity: 1e-4"));
+  try {
+    load_scenario(slow);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "trajectory.max_velocity") << e.what();
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_EQ(e.value().rfind("1e-4, which makes a 11181.4 s run", 0), 0u) << e.what();
+  }
+  EXPECT_EQ(refusal(write(edited("  hold: 1.0", "  hold: 2000"))).first, "trajectory.hold");
+  EXPECT_EQ(refusal(write(edited("  max_jerk: 1.0", "  max_jerk: 1e-9"))).first,
+            "trajectory.max_jerk");
+}
+
+TEST_F(ScenarioFileTest, DivergenceBoundIsSettable) {
+  const Scenario defaults = load_scenario(write(kBase));
+  EXPECT_DOUBLE_EQ(defaults.simulation.divergence_translation, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.simulation.divergence_rotation, 1.0);
+  const Scenario set =
+      load_scenario(write(std::string(kBase) + "divergence: {translation: 0.25, rotation: 0.5}\n"));
+  EXPECT_DOUBLE_EQ(set.simulation.divergence_translation, 0.25);
+  EXPECT_DOUBLE_EQ(set.simulation.divergence_rotation, 0.5);
+  EXPECT_EQ(refusal(write(std::string(kBase) + "divergence: {translation: 0}\n")).first,
+            "divergence.translation");
+  EXPECT_EQ(refusal(write(std::string(kBase) + "divergence: {angle: 1}\n")).first,
+            "divergence.angle");
 }
 
 TEST_F(ScenarioFileTest, ErrorsInsideTheRobotFileNameTheRobotFile) {

@@ -1,5 +1,5 @@
 #pragma once
-//! Scenario files (YAML, ../shared/spec/interfaces.md "Scenario file"), fully validated like robot
+//! Scenario files (YAML, docs/interfaces.md "Scenario file"), fully validated like robot
 //! files. Gains given as a scalar mean "that value times the identity"; a list gives the diagonal.
 #include <memory>
 #include <optional>
@@ -8,6 +8,7 @@
 
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/pid_plus.hpp"
+#include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/control/sliding_mode.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
@@ -22,7 +23,9 @@ struct Scenario {
   trajectory::LineTrajectoryConfig trajectory;
   sim::SimulationConfig simulation;  //!< control_period, disturbances (+ defaults for the rest)
   tension::TensionSettings tension;
-  std::optional<control::PidPlusGains> pid_plus;
+  std::optional<control::PidPlusGains> pid_plus;  //!< as given, or converted from the response
+  //! Set when the file gives PID+ as natural_frequency/damping_ratio (docs/gains.md).
+  std::optional<control::PidPlusResponse> pid_plus_response;
   std::optional<control::SlidingModeGains> smc;
   std::optional<control::MpcSettings> mpc;
 
