@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/paths.hpp"
 
@@ -54,6 +56,42 @@ int count_lines(const std::string& s) {
   int n = 0;
   for (char c : s) n += c == '\n';
   return n + (!s.empty() && s.back() != '\n');
+}
+
+//! A CSV of numbers with a header (non-numeric cells, like tension_case, read as NaN).
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << "no column " << name;
+    return static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+Table read_table(const fs::path& path) {
+  std::ifstream in(path);
+  Table table;
+  std::string line;
+  std::getline(in, line);
+  table.header = split(line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (const std::string& cell : split(line)) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      row.push_back(end != cell.c_str() && *end == '\0' ? v : std::nan(""));
+    }
+    table.rows.push_back(std::move(row));
+  }
+  return table;
 }
 
 TEST(CliInspect, PrintsTheContractJsonAndStaticTensionsHold) {
@@ -102,23 +140,36 @@ TEST(CliInspect, MissingFileAndNonFinitePose) {
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(count_lines(o.err), 1) << o.err;
   o = run("inspect '" + cdpr::test::example_robot() + "' --pose 2 0 nan 0 0 0");
-  EXPECT_NE(o.status, 0);
-  EXPECT_LE(count_lines(o.err), 3) << o.err;
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("--pose z"), std::string::npos) << o.err;
+}
+
+TEST(CliInspect, APoseWhereACableHasZeroLengthIsBadInputNamingPose) {
+  // Attachment 1 at (−0.5, −1, −0.5) in the platform frame, anchor 1 at (0, −7, 13): the
+  // reference point at (0.5, −6, 13.5) puts them on each other.
+  const Output o = run("inspect '" + cdpr::test::example_robot() + "' --pose 0.5 -6 13.5 0 0 0");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("--pose"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("cable 1 of 8 has zero length"), std::string::npos) << o.err;
+  EXPECT_TRUE(o.out.empty());
 }
 
 TEST(CliSimulate, WritesTimeseriesAndMetricsWithTheContractColumns) {
   const fs::path d = temp_dir("sim_smc");
-  const Output o = run("simulate '" + cdpr::test::example_scenario() + "' --controller smc --out '" +
-                       d.string() + "' --quiet");
+  const Output o = run("simulate '" + cdpr::test::example_scenario() +
+                       "' --controller smc --out '" + d.string() + "' --quiet");
   ASSERT_EQ(o.status, 0) << o.err;
   std::ifstream csv(d / "timeseries.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("t,x,y,z,roll,pitch,yaw,x_ref,y_ref,z_ref,roll_ref,pitch_ref,yaw_ref,e_trans,"
-                         "e_rot,tension_1,tension_2,tension_3,tension_4,tension_5,tension_6,tension_7,"
-                         "tension_8",
-                         0),
-            0u)
+  EXPECT_EQ(
+      header.rfind("t,x,y,z,roll,pitch,yaw,x_ref,y_ref,z_ref,roll_ref,pitch_ref,yaw_ref,e_trans,"
+                   "e_rot,tension_1,tension_2,tension_3,tension_4,tension_5,tension_6,tension_7,"
+                   "tension_8",
+                   0),
+      0u)
       << header;
   const auto m = nlohmann::json::parse(slurp(d / "metrics.json"));
   for (const char* key : {"max_translation_error", "rms_translation_error", "max_rotation_error",
@@ -129,6 +180,42 @@ TEST(CliSimulate, WritesTimeseriesAndMetricsWithTheContractColumns) {
   EXPECT_TRUE(m["complete"].get<bool>());
   EXPECT_LE(m["max_tension"].get<double>(), 14000.0 + 1e-6);
   EXPECT_GE(m["min_tension"].get<double>(), 100.0 - 1e-6);
+
+  // The values, not only the names: every row recomputed from its own columns, and the metrics
+  // recomputed from the rows (shortest round-trip numbers, so equal to the last bit or nearly).
+  const Table table = read_table(d / "timeseries.csv");
+  ASSERT_EQ(table.rows.size(), m["samples"].get<std::size_t>());
+  const auto col = [&](const std::string& name) { return table.column(name); };
+  const std::size_t t = col("t"), e = col("e_trans"), tau1 = col("tension_1");
+  double max_e = 0.0, sum_e2 = 0.0, max_tau = 0.0, min_tau = 1e300;
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    const std::vector<double>& row = table.rows[k];
+    EXPECT_NEAR(row[t], 1e-3 * static_cast<double>(k), 1e-9) << "row " << k;
+    double d2 = 0.0;
+    for (const char* axis : {"x", "y", "z"}) {
+      const double diff = row[col(std::string(axis) + "_ref")] - row[col(axis)];
+      d2 += diff * diff;
+    }
+    EXPECT_NEAR(row[e], std::sqrt(d2), 1e-12) << "row " << k;  // e_trans = |p_ref − p|
+    max_e = std::max(max_e, row[e]);
+    sum_e2 += row[e] * row[e];
+    for (std::size_t i = 0; i < 8; ++i) {
+      max_tau = std::max(max_tau, row[tau1 + i]);
+      min_tau = std::min(min_tau, row[tau1 + i]);
+    }
+  }
+  EXPECT_NEAR(table.rows.back()[t], m["stop_time"].get<double>(), 1e-12);
+  EXPECT_EQ(m["max_translation_error"].get<double>(), max_e);
+  EXPECT_NEAR(m["rms_translation_error"].get<double>(),
+              std::sqrt(sum_e2 / static_cast<double>(table.rows.size())), 1e-15);
+  EXPECT_EQ(m["max_tension"].get<double>(), max_tau);
+  EXPECT_EQ(m["min_tension"].get<double>(), min_tau);
+  // The paper's SMC on the paper's gust: millimetres, and the platform moved along the path.
+  EXPECT_GT(max_e, 1e-5);
+  EXPECT_LT(max_e, 5e-3);
+  EXPECT_NEAR(table.rows.back()[col("y")], 0.0, 1e-3);
+  EXPECT_NEAR(table.rows.back()[col("z")], 4.5, 1e-3);
+  EXPECT_EQ(m["saturated_steps"].get<std::size_t>(), 0u);
   // No temporary files left behind.
   for (const auto& entry : fs::directory_iterator(d))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
@@ -136,12 +223,81 @@ TEST(CliSimulate, WritesTimeseriesAndMetricsWithTheContractColumns) {
 
 TEST(CliSimulate, UnknownControllerIsABadInput) {
   const fs::path d = temp_dir("sim_bad");
-  const Output o = run("simulate '" + cdpr::test::example_scenario() + "' --controller lqr --out '" +
-                       d.string() + "'");
+  const Output o = run("simulate '" + cdpr::test::example_scenario() +
+                       "' --controller lqr --out '" + d.string() + "'");
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(count_lines(o.err), 1) << o.err;
   EXPECT_NE(o.err.find("lqr"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "metrics.json"));
+}
+
+TEST(CliVersion, PrintsTheProjectVersion) {
+  const Output o = run("--version");
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.out, std::string("cdpr ") + CDPR_VERSION_EXPECTED + "\n");
+}
+
+// A short real scenario: the paper's robot and gains, a 0.2 m move, a gust, all three controllers.
+std::string short_scenario(const std::string& extra_disturbance = "") {
+  return "robot: " + cdpr::test::example_robot() +
+         "\ncontrol_period: 0.001\n"
+         "trajectory:\n  start: [2.0, -1.0, 4.0, 0, 0, 0]\n  goal: [2.0, -0.8, 4.0, 0, 0, 0]\n"
+         "  max_velocity: 0.3\n  max_acceleration: 0.3\n  max_jerk: 1.0\n  hold: 0.6\n"
+         "disturbances:\n  - {start: 1.2, duration: 0.1, wrench: [55, 55, 550, 0, 0, 0]}\n" +
+         extra_disturbance +
+         "controllers:\n  pid_plus: {kp: 71400, ki: 71400, kd: 71400}\n"
+         "  smc: {ce: 2.0e-3, cd: 36, q: 40, k: 0.2, boundary_translation: 6.0e-4, "
+         "boundary_rotation: 0.5}\n"
+         "  mpc: {horizon: 20, weight_pose: 6.0e9, weight_velocity: 1.0e-2, weight_tension: "
+         "2.0e-5, "
+         "max_tension_rate: 8.0e5}\n";
+}
+
+TEST(CliCompareEndToEnd, ThePythonStudyReadsTheRealOutputs) {
+  const fs::path d = temp_dir("compare_e2e");
+  std::ofstream(d / "short.yaml") << short_scenario();
+  const fs::path out = d / "out";
+  const Output o =
+      run("compare '" + (d / "short.yaml").string() + "' --quiet --out '" + out.string() + "'");
+  ASSERT_EQ(o.status, 0) << o.err;
+  for (const char* file : {"report.md", "metrics.csv", "scenario.json", "fig3_errors.png",
+                           "fig4_metrics.png", "fig5_tensions.png", "fig5_tensions.svg"})
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  const std::string report = slurp(out / "report.md");
+  // Each run's numbers from the C++ side appear in the report exactly as metrics.json has them.
+  for (const char* name : {"pid_plus", "smc", "mpc"}) {
+    const auto m = nlohmann::json::parse(slurp(out / name / "metrics.json"));
+    const Table rows = read_table(out / "metrics.csv");
+    bool found = false;
+    for (const std::vector<double>& row : rows.rows)
+      if (row[rows.column("max_translation_error")] == m["max_translation_error"].get<double>())
+        found = true;
+    EXPECT_TRUE(found) << name;
+    EXPECT_NE(report.find(std::to_string(m["samples"].get<std::size_t>()) + " steps"),
+              std::string::npos)
+        << name;
+  }
+  // The paper's robot and gains: the claims are graded, each with a verdict.
+  EXPECT_NE(report.find("## The paper's claims"), std::string::npos);
+  EXPECT_EQ(report.find("not graded"), std::string::npos);
+  EXPECT_NE(report.find("Summary: "), std::string::npos);
+  EXPECT_NE(report.find("claims hold"), std::string::npos);
+  EXPECT_EQ(report.find("stopped before"), std::string::npos);
+  EXPECT_EQ(report.find("did not complete"), std::string::npos);
+}
+
+TEST(CliSimulate, ADisturbanceAfterTheRunsEndIsRefusedNamingIt) {
+  const fs::path d = temp_dir("late_gust");
+  // The run ends at 0.2/0.3 + 1.3 + 0.6 s ≈ 2.57 s; a gust at 5 s would never act.
+  std::ofstream(d / "late.yaml") << short_scenario(
+      "  - {start: 5.0, duration: 0.1, wrench: [0, 0, 100, 0, 0, 0]}\n");
+  const Output o = run("simulate '" + (d / "late.yaml").string() +
+                       "' --controller smc --quiet --out '" + (d / "out").string() + "'");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(count_lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("disturbances[1].start"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("run's end"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(d / "out" / "metrics.json"));
 }
 
 }  // namespace

@@ -398,13 +398,21 @@ TEST(RobustnessDivergence, PidGainsTimesThousandSaturateButStayInsideTheLimits) 
   const fs::path out = dir / "out";
   const Output o = run("simulate " + quote((dir / "scenario.yaml").string()) +
                        " --controller pid_plus --quiet --out " + quote(out.string()));
-  ASSERT_TRUE(o.status == 0 || o.status == 3) << o.err;
+  ASSERT_EQ(o.status, 0) << o.err;
   const auto metrics = nlohmann::json::parse(slurp(out / "metrics.json"));
-  EXPECT_EQ(metrics["complete"].get<bool>(), o.status == 0);
+  EXPECT_TRUE(metrics["complete"].get<bool>());
   EXPECT_NEAR(metrics["max_tension"].get<double>(), 14000.0, 1e-6);  // saturated
   EXPECT_NEAR(metrics["min_tension"].get<double>(), 100.0, 1e-6);
+  EXPECT_LT(metrics["max_translation_error"].get<double>(), 0.1);  // within centimetres
   const TimeseriesCheck ts = check_timeseries(out / "timeseries.csv");
   EXPECT_EQ(ts.rows, metrics["samples"].get<std::size_t>());
+  // The saturation is counted and said, not reported as fine.
+  const auto saturated = metrics["saturated_steps"].get<std::size_t>();
+  EXPECT_GE(saturated, ts.rows / 10);
+  EXPECT_NE(o.err.find("cdpr: warning: "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("pid_plus: saturated in " + std::to_string(saturated) + " of "),
+            std::string::npos)
+      << o.err;
 }
 
 TEST(RobustnessDivergence, DivergingRunStopsEarlyMarkedIncompleteWithSafeTensions) {
@@ -418,7 +426,7 @@ TEST(RobustnessDivergence, DivergingRunStopsEarlyMarkedIncompleteWithSafeTension
   const Output o = run("simulate " + quote((dir / "scenario.yaml").string()) +
                        " --controller pid_plus --quiet --force --out " + quote(out.string()));
   ASSERT_EQ(o.status, 3) << o.err;
-  EXPECT_LE(count_lines(o.err), 2) << o.err;  // the --force warning and the stop
+  EXPECT_LE(count_lines(o.err), 3) << o.err;  // the --force and saturation warnings, the stop
   EXPECT_NE(o.err.find("stopped at t = "), std::string::npos) << o.err;
 
   const auto metrics = nlohmann::json::parse(slurp(out / "metrics.json"));
