@@ -13,6 +13,18 @@ from .units import controller_label, sig, with_unit
 HOLDS = "holds"
 FAILS = "does not hold"
 NOT_APPLICABLE = "not applicable"
+NOT_GRADED = "not graded"
+
+#: The paper's setup (Section 4): the claims are statements about this robot with these gains, so
+#: they are graded only on it. The disturbance may differ (the study also runs a stronger gust).
+PAPER_ROBOT = {"num_cables": 8, "mass": 1000.0, "tension_min": 100.0, "tension_max": 14000.0}
+PAPER_GAINS = {
+    "pid_plus": {"kp": 71400.0, "ki": 71400.0, "kd": 71400.0},
+    "smc": {"ce": 2.0e-3, "cd": 36.0, "q": 40.0, "k": 0.2},
+    "mpc": {"horizon": 20, "weight_pose": 6.0e9, "weight_velocity": 1.0e-2, "weight_tension": 2.0e-5,
+            "max_tension_rate": 8.0e5},
+}
+PAPER_TOLERANCE = 1e-9  # relative
 
 #: Settling band: a fraction of the disturbance's peak excess error above the pre-disturbance level.
 SETTLING_BAND_FRACTION = 0.05
@@ -29,6 +41,47 @@ TAU_MAX_TOLERANCE_MPC = 0.01  # claim 3: |max_tension − τmax| ≤ 1 % of τma
 RATE_CAP_TOLERANCE_MPC = 0.01  # claim 3: |max_tension_rate − cap| ≤ 1 % of cap
 TAU_MAX_TOLERANCE_SMC = 0.05  # claim 4: |max_tension − τmax| ≤ 5 % of τmax
 ENERGY_SPREAD_TOLERANCE = 0.10  # claim 7: (E_max − E_min) ≤ 10 % of E_max
+
+
+def _same(value, target):
+    """value (a number or a list of numbers) equals target everywhere, within PAPER_TOLERANCE."""
+    values = value if isinstance(value, list) else [value]
+    if not values:
+        return False
+    try:
+        return all(abs(float(v) - target) <= PAPER_TOLERANCE * abs(target) for v in values)
+    except (TypeError, ValueError):
+        return False
+
+
+def paper_setup_differences(scenario, controllers):
+    """How the scenario differs from the paper's robot and gains (for the controllers that ran):
+    a list of short texts, empty on the paper's setup."""
+    differences = []
+    robot = {
+        "num_cables": scenario.num_cables,
+        "mass": scenario.mass,
+        "tension_min": scenario.tension_min,
+        "tension_max": scenario.tension_max,
+    }
+    units = {"num_cables": "", "mass": " kg", "tension_min": " N", "tension_max": " N"}
+    for key, target in PAPER_ROBOT.items():
+        value = robot[key]
+        if value is None:
+            differences.append(f"{key} unknown, the paper's is {target:g}{units[key]}")
+        elif not _same(value, target):
+            shown = f"{min(value):g}…{max(value):g}" if isinstance(value, list) else f"{value:g}"
+            differences.append(f"{key} {shown}{units[key]} where the paper's is {target:g}{units[key]}")
+    for name in controllers:
+        given = scenario.controllers.get(name)
+        if not isinstance(given, dict) or name not in PAPER_GAINS:
+            continue
+        changed = [key for key, target in PAPER_GAINS[name].items() if key in given and not _same(given[key], target)]
+        if "natural_frequency" in given:
+            changed.append("natural_frequency")
+        if changed:
+            differences.append(f"{controller_label(name)} gains ({', '.join(changed)}) differ from the paper's")
+    return differences
 
 
 @dataclass
@@ -190,7 +243,11 @@ def evaluate_claims(study, responses):
     if not reason and not s.disturbances:
         reason = "the scenario has no disturbance"
     if not reason and any(responses.get(n) is None for n in runs):
-        reason = "a run stopped before the disturbance"
+        reason = (
+            "the disturbance starts after the end of a run"
+            if all(runs[n].complete for n in runs if responses.get(n) is None)
+            else "a run stopped before the disturbance"
+        )
     if reason:
         claims.append(Claim(2, statement, reason + ".", NOT_APPLICABLE))
     else:
@@ -279,7 +336,20 @@ def evaluate_claims(study, responses):
     return claims
 
 
+def grade_only_the_papers_setup(study, claims):
+    """On a scenario that is not the paper's setup the verdicts would mean nothing ("2 of 7 hold"
+    on another robot): every applicable claim becomes NOT_GRADED, its measured text stays."""
+    differences = paper_setup_differences(study.scenario, study.controllers)
+    if differences:
+        for claim in claims:
+            if claim.verdict != NOT_APPLICABLE:
+                claim.verdict = NOT_GRADED
+    return differences
+
+
 def analyse(study):
-    """Disturbance responses of every run, then the claims."""
+    """Disturbance responses of every run, then the claims (graded only on the paper's setup)."""
     responses = {n: disturbance_response(r, study.scenario.disturbances) for n, r in study.runs.items()}
-    return responses, evaluate_claims(study, responses)
+    claims = evaluate_claims(study, responses)
+    grade_only_the_papers_setup(study, claims)
+    return responses, claims

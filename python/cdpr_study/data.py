@@ -1,6 +1,6 @@
 """Loading and validating the folder that `cdpr compare` writes.
 
-Layout (see /work/shared/spec/interfaces.md and the `cdpr compare` documentation):
+Layout (see docs/interfaces.md and the `cdpr compare` documentation):
   DIR/scenario.json                 the scenario as the C++ side resolved it
   DIR/metrics.csv                   one row per controller
   DIR/<controller>/timeseries.csv   one row per control sample
@@ -58,6 +58,7 @@ class Scenario:
     robot_path: str
     robot_name: str
     num_cables: int
+    mass: object  # kg, or None when scenario.json does not say
     control_period: float  # s
     tension_min: object  # N, a float or a list of one per cable
     tension_max: object  # N, a float or a list of one per cable
@@ -215,6 +216,7 @@ def load_scenario(directory):
         robot_path=robot if isinstance(robot, str) else "",
         robot_name=robot_name if isinstance(robot_name, str) else "",
         num_cables=num_cables,
+        mass=_number(path, "mass", raw.get("mass"), allow_none=True, positive=True),
         control_period=control_period,
         tension_min=tension_min,
         tension_max=tension_max,

@@ -92,6 +92,29 @@ def _error_ylim(axis, study, column, factor, lo, hi, unit):
                   bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "#999999"})
 
 
+#: Lowest decade shown on the log-scale zoom, relative to its largest error.
+LOG_ZOOM_DECADES = 4
+
+
+def _log_error_ylim(axis, study, column, factor, lo, hi):
+    """Log scale from the smallest positive error in the window (at most LOG_ZOOM_DECADES below the
+    largest) to the largest: a 0.016 mm response stays readable beside a 5 mm one."""
+    positive = []
+    for run in study.runs.values():
+        mask = (run.time >= lo) & (run.time <= hi)
+        values = run.columns[column][mask] * factor
+        values = values[np.isfinite(values) & (values > 0)]
+        if values.size:
+            positive.append(values)
+    if not positive:
+        return
+    values = np.concatenate(positive)
+    top = float(values.max())
+    bottom = max(float(values.min()), top * 10.0**-LOG_ZOOM_DECADES)
+    axis.set_yscale("log")
+    axis.set_ylim(bottom / 1.3, top * 1.3)
+
+
 def figure_errors(study, staging, responses):
     """Fig. 3: (a) e_trans [mm] and (b) e_rot [mrad] versus time; full run and a zoom on the
     disturbance, where dotted lines mark each controller's settling instant."""
@@ -132,9 +155,13 @@ def figure_errors(study, staging, responses):
                     t0 = disturbances[0].start
                     lo, hi = t0 - ERROR_ZOOM_BEFORE, t0 + ERROR_ZOOM_AFTER
                     axis.set_xlim(lo, hi)
-                _error_ylim(axis, study, column, factor, lo, hi, unit=ylabel.rsplit("[", 1)[-1].rstrip("]"))
+                unit = ylabel.rsplit("[", 1)[-1].rstrip("]")
+                if col == 0:
+                    _error_ylim(axis, study, column, factor, lo, hi, unit=unit)
+                else:
+                    _log_error_ylim(axis, study, column, factor, lo, hi)
                 if col == 1:
-                    axis.set_title(f"zoom: {sig(lo, 3)} s to {sig(hi, 3)} s", loc="left")
+                    axis.set_title(f"zoom: {sig(lo, 3)} s to {sig(hi, 3)} s (log scale)", loc="left")
                     for name in order:
                         response = responses.get(name)
                         if row == 0 and response is not None and response.settling_time is not None:
@@ -258,62 +285,101 @@ def tension_window(study):
     return (min(r.time[0] for r in study.runs.values()), max(r.time[-1] for r in study.runs.values()))
 
 
+def _reference_index(run, t_ref):
+    """Index of the last sample at or before t_ref (the first sample if none is)."""
+    before = np.nonzero(run.time <= t_ref)[0]
+    return int(before[-1]) if before.size else 0
+
+
+def _padded(lo, hi, fraction=0.08, minimum=1e-6):
+    span = hi - lo if hi > lo else max(abs(hi), minimum)
+    return lo - fraction * span, hi + fraction * span
+
+
 def figure_tensions(study, staging):
-    """Fig. 5: one panel per controller, the m cable tensions [kN] around the disturbance."""
+    """Fig. 5: one row per controller, the m cable tensions [kN] around the disturbance. Left: the
+    tensions on an axis fitted to them (τmin/τmax drawn when in view, else named in the corner), so
+    a 0.3 kN move reads on a 14 kN robot; right: each cable's change since the disturbance starts."""
     s = study.scenario
     order = study.controllers
     lo, hi = tension_window(study)
+    t_ref = s.disturbances[0].start if s.disturbances else lo
     m = s.num_cables
     palette = plt.get_cmap("tab10" if m <= 10 else "tab20")
     tau_min, tau_max = s.tension_min_all * 1e-3, s.tension_max_all * 1e-3
-    in_window = [r.tensions[(r.time >= lo) & (r.time <= hi)] * 1e-3 for r in study.runs.values()]
-    finite = [w[np.isfinite(w)] for w in in_window]
-    data_lo = min((float(f.min()) for f in finite if f.size), default=tau_min)
-    data_hi = max((float(f.max()) for f in finite if f.size), default=tau_max)
-    y_lo, y_hi = min(data_lo, tau_min), max(data_hi, tau_max)
-    pad = 0.06 * (y_hi - y_lo if y_hi > y_lo else 1.0)
     with plt.rc_context(STYLE):
         figure, axes = plt.subplots(
-            len(order), 1, figsize=(10.0, max(4.2, 0.6 + 2.6 * len(order))), sharex=True, squeeze=False, constrained_layout=True
+            len(order),
+            2,
+            figsize=(13.0, max(4.2, 0.6 + 2.6 * len(order))),
+            sharex=True,
+            squeeze=False,
+            gridspec_kw={"width_ratios": [1, 1]},
+            constrained_layout=True,
         )
         for index, name in enumerate(order):
-            axis = axes[index, 0]
             run = study.runs[name]
             colour = controller_colour(name, order)
-            _shade_disturbances(axis, s.disturbances, label=False)
             mask = (run.time >= lo) & (run.time <= hi)
-            for cable in range(m):
-                axis.plot(
-                    run.time[mask],
-                    run.tensions[mask, cable] * 1e-3,
-                    color=palette(cable % palette.N),
-                    lw=1.2,
-                    label=f"cable {cable + 1}",
-                )
-            axis.axhline(tau_max, color=LIMIT_COLOUR, ls="--", lw=1.2, label="τmax / τmin")
-            axis.axhline(tau_min, color=LIMIT_COLOUR, ls="--", lw=1.2)
-            if not np.any(mask):
-                axis.text(0.5, 0.5, "no samples in this window (run stopped earlier)", transform=axis.transAxes, ha="center")
-            if not run.complete and run.time[-1] <= hi:
-                axis.axvline(run.time[-1], color="black", lw=1.0, ls=":")
-                axis.text(run.time[-1], y_hi, " diverged", va="top", fontsize=9)
-            axis.set_xlim(lo, hi)
-            axis.set_ylim(y_lo - pad, y_hi + pad)
-            axis.set_ylabel("tension τ [kN]")
-            letter = "abcdefghij"[index % 10]
-            axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
-            for side in ("left", "bottom"):
-                axis.spines[side].set_color(colour)
-                axis.spines[side].set_linewidth(1.6)
-        axes[-1, 0].set_xlabel("time t [s]")
+            window = run.tensions[mask] * 1e-3
+            finite = window[np.isfinite(window)]
+            reference = run.tensions[_reference_index(run, t_ref)] * 1e-3
+            change = window - reference
+            finite_change = change[np.isfinite(change)]
+            for col, (values, data) in enumerate(((window, finite), (change, finite_change))):
+                axis = axes[index, col]
+                _shade_disturbances(axis, s.disturbances, label=False)
+                for cable in range(m):
+                    axis.plot(
+                        run.time[mask],
+                        values[:, cable] if values.size else [],
+                        color=palette(cable % palette.N),
+                        lw=1.2,
+                        label=f"cable {cable + 1}",
+                    )
+                axis.set_xlim(lo, hi)
+                if not np.any(mask):
+                    axis.text(0.5, 0.5, "no samples in this window (run stopped earlier)", transform=axis.transAxes, ha="center")
+                    continue
+                y_lo, y_hi = _padded(float(data.min()), float(data.max())) if data.size else (tau_min, tau_max)
+                if col == 0:
+                    off_view = []
+                    for limit, text in ((tau_max, "τmax"), (tau_min, "τmin")):
+                        if y_lo <= limit <= y_hi:
+                            axis.axhline(limit, color=LIMIT_COLOUR, ls="--", lw=1.2)
+                        else:
+                            off_view.append(f"{text} = {sig(limit, 3)} kN")
+                    if off_view:
+                        axis.text(0.99, 0.03, "off this scale: " + ", ".join(off_view), transform=axis.transAxes,
+                                  ha="right", va="bottom", fontsize=8.5, color=LIMIT_COLOUR,
+                                  bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.85})
+                    axis.set_ylabel("tension τ [kN]")
+                    letter = "abcdefghij"[index % 10]
+                    axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
+                else:
+                    axis.axhline(0.0, color="#555555", lw=0.8)
+                    axis.set_ylabel(f"τ − τ(t = {sig(t_ref, 3)} s) [kN]")
+                    axis.set_title("change since the disturbance" if s.disturbances else "change since the window's start",
+                                   loc="left", color=colour)
+                axis.set_ylim(y_lo, y_hi)
+                if not run.complete and run.time[-1] <= hi:
+                    axis.axvline(run.time[-1], color="black", lw=1.0, ls=":")
+                    axis.text(run.time[-1], y_hi, " diverged", va="top", fontsize=9)
+                for side in ("left", "bottom"):
+                    axis.spines[side].set_color(colour)
+                    axis.spines[side].set_linewidth(1.6)
+        for col in range(2):
+            axes[-1, col].set_xlabel("time t [s]")
         handles, labels = axes[0, 0].get_legend_handles_labels()
+        handles.append(Line2D([], [], color=LIMIT_COLOUR, ls="--", lw=1.2))
+        labels.append("τmax / τmin")
         if s.disturbances:
             handles.append(Patch(color=DISTURBANCE_COLOUR, alpha=0.45, lw=0))
             labels.append("disturbance")
         figure.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.97), frameon=False)
         figure.suptitle(
             f"Cable tensions around the disturbance, scenario {s.name} "
-            f"(τmin = {sig(tau_min, 3)} kN, τmax = {sig(tau_max, 3)} kN)",
+            f"(τmin = {sig(tau_min, 3)} kN, τmax = {sig(tau_max, 3)} kN; each axis fitted to its data)",
             fontsize=12,
         )
         _save(figure, staging, "fig5_tensions")

@@ -10,7 +10,58 @@ VERDICT_MARKUP = {
     claim_rules.HOLDS: "**holds**",
     claim_rules.FAILS: "**does not hold**",
     claim_rules.NOT_APPLICABLE: "not applicable",
+    claim_rules.NOT_GRADED: "not graded",
 }
+
+#: A run is flagged as saturated from this share of its steps on; the same threshold as the
+#: `cdpr: warning:` line of the command line (sim::kSaturatedShareWarning).
+SATURATED_SHARE_WARNING = 0.10
+
+
+def saturation(run):
+    """(saturated, fallback, clipped, samples) steps from metrics.json, or None if it does not say."""
+    j = run.metrics_json
+    keys = ("saturated_steps", "tension_fallback_steps", "clipped_steps", "samples")
+    if not all(isinstance(j.get(k), int) and not isinstance(j.get(k), bool) for k in keys):
+        return None
+    return tuple(j[k] for k in keys)
+
+
+def _saturation_text(run):
+    counts = saturation(run)
+    if counts is None:
+        return "–"
+    saturated, fallback, clipped, samples = counts
+    share = saturated / samples if samples else 0.0
+    flag = "⚠ " if samples and share >= SATURATED_SHARE_WARNING else ""
+    return (
+        f"{flag}{saturated} of {samples} steps ({share * 100:.1f} %): tension distribution fell back in {fallback}, "
+        f"safety net clipped {clipped}"
+    )
+
+
+def _saturation_warnings(study):
+    lines = []
+    for name in study.controllers:
+        run = study.runs[name]
+        counts = saturation(run)
+        if counts is None or not counts[3] or counts[0] / counts[3] < SATURATED_SHARE_WARNING:
+            continue
+        lines.append(
+            f"**{controller_label(name)} ran saturated**: {_saturation_text(run)[2:]}. Its tensions sat on their "
+            "limits instead of following its gains; its numbers describe the limits, not the controller."
+        )
+    return lines
+
+
+def _missing_response_reason(study, name):
+    """Why a run has no disturbance response: it stopped first, or the disturbance comes after its end."""
+    run = study.runs[name]
+    t_d = study.scenario.disturbances[0].start
+    end = float(run.time[-1]) if run.time.size else 0.0
+    if run.complete:
+        return f"disturbance starts at {_num(t_d)} s, after the run's end at {sig(end)} s"
+    return f"run stopped at {sig(end)} s, before t_d"
 
 
 def _cell(text):
@@ -117,8 +168,9 @@ def _scenario_section(study):
             else:
                 text = _num(gains)
             ran = "yes" if name in study.runs else "no"
-            rows.append([controller_label(name), f"`{name}`", text, ran])
-        lines.append(_table(["controller", "key", "gains", "in this comparison"], rows))
+            saturated = _saturation_text(study.runs[name]) if name in study.runs else "–"
+            rows.append([controller_label(name), f"`{name}`", text, ran, saturated])
+        lines.append(_table(["controller", "key", "gains", "in this comparison", "saturated steps"], rows))
     lines += ["", "Assumptions (where the paper is silent or the stand-in differs):", ""]
     if s.assumptions:
         lines += [f"- {a}" for a in s.assumptions]
@@ -152,6 +204,7 @@ def _metrics_section(study):
             "completed" if run.complete else f"⚠ **{run.status}**, stopped at t = {sig(run.stop_time)} s (complete = false)"
         )
     rows.append(status_row)
+    rows.append(["saturated steps"] + [_saturation_text(study.runs[name]) for name in order])
     for column in study.metrics_columns:
         si, display, factor, description = metric_units(column)
         first = f"{column} [{si}]" if si else column
@@ -181,7 +234,8 @@ def _figures_section(study):
             "fig3_errors",
             "Fig. 3 — tracking errors",
             "(a) translation error norm e_trans [mm] and (b) rotation error norm e_rot [mrad] versus time, every "
-            "controller; the grey band is the disturbance. Right: zoom on the disturbance.",
+            "controller; the grey band is the disturbance. Right: zoom on the disturbance, on a log scale so that "
+            "sub-millimetre errors read beside large ones.",
         ),
         (
             "fig4_metrics",
@@ -192,7 +246,9 @@ def _figures_section(study):
         (
             "fig5_tensions",
             "Fig. 5 — cable tensions",
-            f"The {s.num_cables} cable tensions [kN] of each controller {window}, with τmin and τmax (dashed).",
+            f"The {s.num_cables} cable tensions [kN] of each controller {window}: left on an axis fitted to them "
+            "(τmin and τmax dashed when in view, otherwise named in the corner), right each cable's change since the "
+            "disturbance starts.",
         ),
     ]
     for name, title, caption in figures:
@@ -229,7 +285,7 @@ def _response_section(study, responses):
     for name in study.controllers:
         r = responses.get(name)
         if r is None:
-            rows.append([controller_label(name), "–", "–", "–", "run stopped before t_d", "–", "–", "–"])
+            rows.append([controller_label(name), "–", "–", "–", _missing_response_reason(study, name), "–", "–", "–"])
             continue
         settle = "not settled" if r.settling_time is None else sig(r.settling_time)
         rows.append(
@@ -259,23 +315,36 @@ def _response_section(study, responses):
 
 
 def _claims_section(study, claims):
-    lines = [
-        "## The paper's claims",
-        "",
-        "Section 4 of the paper, claim by claim, against the numbers above. A claim is *not applicable* when a "
-        "controller it names did not run. \"Largest\" and \"smallest\" are strict, over all controllers in this "
-        "comparison; a tolerance \"within x %\" means |value − target| ≤ x % of the target.",
-        "",
-    ]
+    differences = claim_rules.paper_setup_differences(study.scenario, study.controllers)
+    lines = ["## The paper's claims", ""]
+    if differences:
+        lines += [
+            "This is not the paper's setup (" + "; ".join(differences) + "), so the paper's claims are **not graded**: "
+            "they are statements about its 1000 kg robot with its gains. The table only describes what cdpr measured "
+            "here, claim by claim.",
+            "",
+        ]
+    else:
+        lines += [
+            "Section 4 of the paper, claim by claim, against the numbers above (this scenario uses the paper's robot "
+            "and gains). A claim is *not applicable* when a controller it names did not run. \"Largest\" and "
+            "\"smallest\" are strict, over all controllers in this comparison; a tolerance \"within x %\" means "
+            "|value − target| ≤ x % of the target.",
+            "",
+        ]
     rows = [[str(c.number), c.statement, c.measured, VERDICT_MARKUP[c.verdict]] for c in claims]
     lines.append(_table(["#", "claim of the paper", "measured by cdpr", "verdict"], rows))
     counts = {v: sum(c.verdict == v for c in claims) for v in VERDICT_MARKUP}
-    lines += [
-        "",
-        f"Summary: {counts[claim_rules.HOLDS]} of {len(claims)} claims hold, {counts[claim_rules.FAILS]} do not hold, "
-        f"{counts[claim_rules.NOT_APPLICABLE]} not applicable.",
-        "",
-    ]
+    if differences:
+        summary = "Summary: not graded (not the paper's setup)" + (
+            f"; {counts[claim_rules.NOT_APPLICABLE]} of {len(claims)} not applicable." if counts[claim_rules.NOT_APPLICABLE] else "."
+        )
+    else:
+        summary = (
+            f"Summary: {counts[claim_rules.HOLDS]} of {len(claims)} claims hold, {counts[claim_rules.FAILS]} do not "
+            f"hold, {counts[claim_rules.NOT_APPLICABLE]} not applicable."
+        )
+    lines += ["", summary, ""]
     return lines
 
 
@@ -290,6 +359,7 @@ def render_report(study, responses, claims, warnings):
         "",
     ]
     incomplete = [n for n in study.controllers if not study.runs[n].complete]
+    warnings = _saturation_warnings(study) + list(warnings)
     if incomplete or warnings:
         lines += ["## ⚠ Warnings", ""]
         for name in incomplete:

@@ -168,6 +168,7 @@ def write_study(root, specs, scenario_overrides=None, complete=None):
         "robot": "robots/hephaestus_standin.yaml",
         "robot_name": "hephaestus-standin",
         "num_cables": NUM_CABLES,
+        "mass": 1000.0,
         "control_period": PERIOD,
         "tension_min": TAU_MIN,
         "tension_max": TAU_MAX,
@@ -513,6 +514,53 @@ class InconsistentMetricsTest(StudyTestBase):
         self.assertIn("in metrics.csv but", report)  # and it disagrees with metrics.json
 
 
+class UserFacingReportTest(StudyTestBase):
+    """What a first user misread: grades on another robot, a silent saturation, a gust after the end."""
+
+    def _patch_metrics_json(self, name, values):
+        path = os.path.join(self.root, name, "metrics.json")
+        with open(path) as handle:
+            payload = json.load(handle)
+        payload.update(values)
+        with open(path, "w") as handle:
+            json.dump(payload, handle)
+
+    def test_claims_are_not_graded_off_the_papers_setup(self):
+        write_study(self.root, holds_case(), scenario_overrides={"mass": 91.0})
+        report = self.run_ok(self.root)
+        rows = claim_rows(report)
+        self.assertEqual(len(rows), 7)
+        self.assertEqual({verdict for _, verdict in rows.values()}, {"not graded"})
+        self.assertIn("mass 91 kg where the paper's is 1000 kg", report)
+        self.assertNotIn("claims hold", report)
+        # The measured numbers are still described.
+        self.assertIn("max_translation_error", rows[1][0])
+
+    def test_saturated_run_is_flagged_beside_the_controller(self):
+        write_study(self.root, holds_case())
+        samples = int(round(DURATION / PERIOD)) + 1
+        for name in ("smc", "mpc"):
+            self._patch_metrics_json(
+                name, {"samples": samples, "saturated_steps": 0, "tension_fallback_steps": 0, "clipped_steps": 0}
+            )
+        self._patch_metrics_json(
+            "pid_plus",
+            {"samples": samples, "saturated_steps": 1990, "tension_fallback_steps": 1985, "clipped_steps": 7},
+        )
+        report = self.run_ok(self.root)
+        self.assertIn("**PID+ ran saturated**", report)
+        self.assertIn(f"⚠ 1990 of {samples} steps (99.5 %): tension distribution fell back in 1985, safety net clipped 7", report)
+        self.assertIn(f"0 of {samples} steps (0.0 %)", report)
+        self.assertNotIn("SMC ran saturated", report)
+
+    def test_a_disturbance_after_the_runs_end_is_not_called_a_stop(self):
+        late = [{"start": 10.0, "duration": 0.1, "wrench": [55.0, 55.0, 550.0, 0.0, 0.0, 0.0]}]
+        write_study(self.root, holds_case(), scenario_overrides={"disturbances": late})
+        report = self.run_ok(self.root)
+        self.assertNotIn("stopped before", report)
+        self.assertIn("after the run's end at 4", report)
+
+
 class BadInputTest(StudyTestBase):
     def assert_fails(self, fragment):
         result = run_package(self.root)
@@ -588,6 +636,7 @@ class ClaimToleranceTest(unittest.TestCase):
             robot_path="",
             robot_name="",
             num_cables=1,
+            mass=1000.0,
             control_period=PERIOD,
             tension_min=TAU_MIN,
             tension_max=TAU_MAX,
