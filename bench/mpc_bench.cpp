@@ -208,7 +208,7 @@ BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepPaperDenseSolver)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window).
+// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are measured on).
 void BM_MpcStep400AroundGust(benchmark::State& st) {
   const Recording& rec = recording(static_cast<int>(st.range(0)));
   Replay last;

@@ -1,5 +1,5 @@
 #pragma once
-//! Robot files (YAML, ../shared/spec/interfaces.md "Robot file"). Every field is validated; a bad
+//! Robot files (YAML, docs/interfaces.md "Robot file"). Every field is validated; a bad
 //! file throws cdpr::InputError naming the file, the line (when the parser knows it), the field
 //! path ("cables[3].anchor"), the value and what was expected. Unknown keys are errors too.
 #include <string>
