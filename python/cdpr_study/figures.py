@@ -349,10 +349,9 @@ def figure_tensions(study, staging):
                             axis.axhline(limit, color=LIMIT_COLOUR, ls="--", lw=1.2)
                         else:
                             off_view.append(f"{text} = {sig(limit, 3)} kN")
-                    if off_view:
-                        axis.text(0.99, 0.03, "off this scale: " + ", ".join(off_view), transform=axis.transAxes,
-                                  ha="right", va="bottom", fontsize=8.5, color=LIMIT_COLOUR,
-                                  bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.85})
+                    if off_view:  # in the title's line, where it cannot hide a tension
+                        axis.set_title("off this scale: " + ", ".join(off_view), loc="right", fontsize=8.5,
+                                       color=LIMIT_COLOUR)
                     axis.set_ylabel("tension τ [kN]")
                     letter = "abcdefghij"[index % 10]
                     axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")

@@ -353,6 +353,36 @@ TEST_F(ScenarioFileTest, DivergenceBoundIsSettable) {
             "divergence.angle");
 }
 
+TEST_F(ScenarioFileTest, PidPlusFromANaturalFrequencyAndDampingRatio) {
+  const std::string pid = "  pid_plus:\n    kp: 71400\n    ki: 71400\n    kd: 71400\n";
+  const auto with = [&](const std::string& gains) {
+    std::string text = kBase;
+    text.replace(text.find(pid), pid.size(), "  pid_plus: " + gains + "\n");
+    return write(text);
+  };
+  const Scenario sc = load_scenario(with("{natural_frequency: 2.0, damping_ratio: 0.7}"));
+  ASSERT_TRUE(sc.pid_plus && sc.pid_plus_response);
+  EXPECT_DOUBLE_EQ(sc.pid_plus_response->integral_ratio, 0.1);  // the default
+  // The same conversion as the library's, at the trajectory's start pose.
+  const control::PidPlusGains expected = control::pid_plus_gains_for_response(
+      *sc.robot, model::PlatformPose::from_vector(sc.trajectory.start), *sc.pid_plus_response);
+  EXPECT_EQ(sc.pid_plus->kp, expected.kp);
+  EXPECT_EQ(sc.pid_plus->ki, expected.ki);
+  EXPECT_EQ(sc.pid_plus->kd, expected.kd);
+
+  // Too fast for 1 ms: the fastest pole passes 2/T; the message gives the largest that fits.
+  const auto [fast_field, fast_expected] =
+      refusal(with("{natural_frequency: 20.0, damping_ratio: 0.7}"));
+  EXPECT_EQ(fast_field, "controllers.pid_plus.natural_frequency");
+  EXPECT_NE(fast_expected.find("at most "), std::string::npos) << fast_expected;
+  EXPECT_EQ(
+      refusal(with("{natural_frequency: 2.0, damping_ratio: 0.5, integral_ratio: 1.0}")).first,
+      "controllers.pid_plus.integral_ratio");  // r must stay below 2ζ
+  EXPECT_EQ(refusal(with("{natural_frequency: 2.0, damping_ratio: 0.7, kp: 1}")).first,
+            "controllers.pid_plus.kp");  // one form or the other
+  EXPECT_EQ(refusal(with("{natural_frequency: 2.0}")).first, "controllers.pid_plus.damping_ratio");
+}
+
 TEST_F(ScenarioFileTest, ErrorsInsideTheRobotFileNameTheRobotFile) {
   const fs::path robot = root_ / "robots" / "robot.yaml";
   std::string text;

@@ -243,6 +243,16 @@ def fails_case():
     }
 
 
+def update_metrics_json(root, name, values):
+    """Sets keys of ROOT/NAME/metrics.json."""
+    path = os.path.join(root, name, "metrics.json")
+    with open(path) as handle:
+        payload = json.load(handle)
+    payload.update(values)
+    with open(path, "w") as handle:
+        json.dump(payload, handle)
+
+
 def run_package(directory):
     env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
     return subprocess.run(
@@ -483,12 +493,7 @@ class DivergedRunTest(StudyTestBase):
         }
 
     def _rewrite_metrics(self, name, metrics):
-        path = os.path.join(self.root, name, "metrics.json")
-        with open(path) as handle:
-            payload = json.load(handle)
-        payload.update(metrics)
-        with open(path, "w") as handle:
-            json.dump(payload, handle)
+        update_metrics_json(self.root, name, metrics)
         csv_path = os.path.join(self.root, "metrics.csv")
         with open(csv_path, newline="") as handle:
             rows = list(csv.reader(handle))
@@ -518,12 +523,7 @@ class UserFacingReportTest(StudyTestBase):
     """What a first user misread: grades on another robot, a silent saturation, a gust after the end."""
 
     def _patch_metrics_json(self, name, values):
-        path = os.path.join(self.root, name, "metrics.json")
-        with open(path) as handle:
-            payload = json.load(handle)
-        payload.update(values)
-        with open(path, "w") as handle:
-            json.dump(payload, handle)
+        update_metrics_json(self.root, name, values)
 
     def test_claims_are_not_graded_off_the_papers_setup(self):
         write_study(self.root, holds_case(), scenario_overrides={"mass": 91.0})
