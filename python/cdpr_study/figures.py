@@ -93,7 +93,7 @@ def _error_ylim(axis, study, column, factor, lo, hi, unit):
 
 
 #: Lowest decade shown on the log-scale zoom, relative to its largest error.
-LOG_ZOOM_DECADES = 4
+LOG_ZOOM_DECADES = 6
 
 
 def _log_error_ylim(axis, study, column, factor, lo, hi):
