@@ -7,7 +7,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
-#include <limits>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/model/dynamics.hpp"
@@ -89,15 +88,9 @@ TEST(PidPlusTuning, IntegralBoundIsTheStabilityLimit) {
   const auto robot = test::standin_robot();
   const PidPlusResponse response{6.0, 0.7, 1.3};  // r = 1.3 < 2ζ = 1.4
   PidPlusGains g = pid_plus_gains_for_response(*robot, start_pose(), response);
-  double largest_real = -std::numeric_limits<double>::infinity();
-  for (const auto& s : closed_loop_eigenvalues(*robot, start_pose(), g, true).eval())
-    largest_real = std::max(largest_real, s.real());
-  EXPECT_LT(largest_real, 0.0);
+  EXPECT_LT(closed_loop_eigenvalues(*robot, start_pose(), g, true).real().maxCoeff(), 0.0);
   g.ki *= 1.5 / 1.3;  // r = 1.5 > 2ζ: the softest mode goes unstable
-  largest_real = -std::numeric_limits<double>::infinity();
-  for (const auto& s : closed_loop_eigenvalues(*robot, start_pose(), g, true).eval())
-    largest_real = std::max(largest_real, s.real());
-  EXPECT_GT(largest_real, 0.0);
+  EXPECT_GT(closed_loop_eigenvalues(*robot, start_pose(), g, true).real().maxCoeff(), 0.0);
 }
 
 TEST(PidPlusTuning, RejectsResponsesOutsideTheirRanges) {
