@@ -17,10 +17,17 @@ option(CDPR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI)" OFF)
 option(CDPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDPR_TESTS_WITH_IPOPT "Cross-check the QP solver against Ipopt in the tests" ON)
 option(CDPR_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
-# -march=native lets Eigen use AVX/AVX-512 (about 2x on the MPC's QP). It changes Eigen's alignment
-# of fixed-size types, so it is a PUBLIC flag of cdpr::core: everything that links cdpr is built
-# with it too, and the ABI stays consistent. Turn it off to build for another machine.
-option(CDPR_NATIVE "Optimise for this machine's CPU (-march=native, propagated to users)" ON)
+option(CDPR_TEST_SHORT_LOOPS
+       "Shorten the tests' long closed loops (sanitizer builds): same code paths, fewer checks" OFF)
+# -march=native lets Eigen use AVX/AVX-512 (about 2x on the MPC's QP), but a build with it runs only
+# on CPUs like the one that built it, and it changes Eigen's alignment of fixed-size types (an ABI
+# change). So it is off by default: what is built and installed is portable. Turned on (for
+# benchmarks, or an install that only this machine uses) it is a PUBLIC flag of cdpr::core, so
+# everything that links cdpr, from this tree or from an install, is built with it too and the
+# Eigen ABI stays consistent.
+option(CDPR_NATIVE "Optimise for this machine's CPU (-march=native, propagated to users)" OFF)
+# Shared layers link small programs much faster; the static default keeps `cdpr` self-contained.
+option(BUILD_SHARED_LIBS "Build the cdpr layers as shared libraries" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CdprWarnings)
@@ -47,7 +54,11 @@ function(cdpr_add_layer name)
   endif()
   add_library(cdpr_${name} ${sources})
   add_library(cdpr::${name} ALIAS cdpr_${name})
-  set_target_properties(cdpr_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  # No <target>_EXPORTS define (cdpr has no export macros): the objects of a shared build are then
+  # compiled exactly as those of a static one, and ccache serves one build from the other.
+  # Installed, a shared layer finds the layers it needs beside itself.
+  set_target_properties(cdpr_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON
+                        DEFINE_SYMBOL "" INSTALL_RPATH "$ORIGIN")
   target_include_directories(cdpr_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
