@@ -3,6 +3,9 @@ include(GoogleTest)
 
 # Shared test helpers (matrix comparison, seeded random robots, the example file paths).
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+# The counting allocator replaces malloc for a whole program: only the programs that count get it.
+set(allocation_counter ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cpp)
+list(REMOVE_ITEM support_sources ${allocation_counter})
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/paths.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paths.cpp @ONLY)
 add_library(cdpr_test_support STATIC ${support_sources} ${CMAKE_CURRENT_BINARY_DIR}/generated/paths.cpp)
 target_include_directories(cdpr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -15,22 +18,37 @@ function(cdpr_add_layer_tests layer)
   if(CDPR_SANITIZE)
     # The no-allocation tests count heap use by interposing malloc, which AddressSanitizer owns:
     # they run in the Release build only.
-    list(FILTER sources EXCLUDE REGEX "(_allocation|no_allocation|allocation)_test\\.cpp$")
+    list(FILTER sources EXCLUDE REGEX "allocation_test\\.cpp$")
   endif()
   if(NOT sources)
     return()
+  endif()
+  # A program with an allocation test counts heap allocations (support/allocation_counter.hpp).
+  set(counting ${sources})
+  list(FILTER counting INCLUDE REGEX "allocation_test\\.cpp$")
+  if(counting)
+    list(APPEND sources ${allocation_counter})
   endif()
   add_executable(cdpr_${layer}_tests ${sources})
   target_link_libraries(cdpr_${layer}_tests PRIVATE cdpr_test_support ${ARG_LIBS})
   # Every test file parses GoogleTest and Eigen (about a quarter of its compile time): once per
   # test program instead.
   target_precompile_headers(cdpr_${layer}_tests PRIVATE <gtest/gtest.h> <Eigen/Dense>)
+  if(CDPR_TEST_SHORT_LOOPS)
+    target_compile_definitions(cdpr_${layer}_tests PRIVATE CDPR_TEST_SHORT_LOOPS=1)
+  endif()
   cdpr_set_warnings(cdpr_${layer}_tests)
   gtest_discover_tests(cdpr_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endfunction()
 
-foreach(layer core trajectory model tension control sim io)
-  cdpr_add_layer_tests(${layer})
+# Every folder tests/<name>/ with *_test.cpp files is a test program, so that a new layer's tests
+# are built and run without editing this list; qp and apps need the extra set-up below.
+file(GLOB test_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(folder ${test_folders})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${folder} AND NOT folder MATCHES "^(qp|apps|support)$")
+    cdpr_add_layer_tests(${folder})
+  endif()
 endforeach()
 
 # The QP tests cross-check against Ipopt (Debian coinor-libipopt-dev), for the tests only.

@@ -1,43 +1,21 @@
-// MpcController::step allocates nothing after reset(): a counting malloc (glibc lets a program
-// interpose malloc; Eigen and operator new both end in it) sees every heap allocation.
-// NOTE: this interposes malloc for the whole cdpr_control_tests program; only one test file of
-// the program may do so.
+// MpcController::step allocates nothing after reset(): the counting allocator of
+// support/allocation_counter.hpp sees every heap allocation.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
 
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 #include "control/mpc_test_support.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" void* malloc(std::size_t size) noexcept {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
+#include "support/allocation_counter.hpp"
 
 namespace cdpr::control {
 namespace {
 
-template <class F>
-long allocations_in(F&& body) {
-  allocations = 0;
-  counting = true;
-  body();
-  counting = false;
-  return allocations.load();
-}
+using MpcAllocation = test::AllocationTest;
 
-TEST(MpcAllocation, CountingSeesEigenAllocations) {
-  EXPECT_GE(allocations_in([] {
+TEST_F(MpcAllocation, CountingSeesEigenAllocations) {
+  EXPECT_GE(test::allocations_during([] {
               volatile double sink = 0.0;
               VectorX v = VectorX::Constant(1000, 1.0);
               sink = v.sum();  // keeps the allocation
@@ -46,7 +24,7 @@ TEST(MpcAllocation, CountingSeesEigenAllocations) {
             1);
 }
 
-TEST(MpcAllocation, StepAllocatesNothingAfterReset) {
+TEST_F(MpcAllocation, StepAllocatesNothingAfterReset) {
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());
   MpcController mpc(robot, MpcSettings{}, 1e-3);
@@ -59,7 +37,7 @@ TEST(MpcAllocation, StepAllocatesNothingAfterReset) {
   long total = 0;
   for (int k = 0; k < 100; ++k) {
     const PlatformState s = test::to_platform_state(plant);
-    total += allocations_in([&] { mpc.step(k * 1e-3, s, ref, tau, diag); });
+    total += test::allocations_during([&] { mpc.step(k * 1e-3, s, ref, tau, diag); });
     test::rk4_step(*robot, plant, tau, Vector6::Zero(), 1e-3);
   }
   // qp::DenseSolver::solve() is part of step(); the test below tells the two apart.
@@ -68,11 +46,11 @@ TEST(MpcAllocation, StepAllocatesNothingAfterReset) {
   VectorX far = VectorX::Constant(8, 20000.0);
   mpc.set_previous_tensions(far);
   const PlatformState s = test::to_platform_state(plant);
-  EXPECT_EQ(allocations_in([&] { mpc.step(0.1, s, ref, tau, diag); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { mpc.step(0.1, s, ref, tau, diag); }), 0);
   EXPECT_NE(diag.qp_status, qp::Status::solved);
 }
 
-TEST(MpcAllocation, BuildingTheQpAllocatesNothing) {
+TEST_F(MpcAllocation, BuildingTheQpAllocatesNothing) {
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());
   Discretizer discretizer(*robot, 1e-3);
@@ -82,15 +60,15 @@ TEST(MpcAllocation, BuildingTheQpAllocatesNothing) {
   MatrixX H(160, 160);
   VectorX g(160), free(240), forced(240), U = VectorX::Constant(160, 1000.0);
   const MpcState weights = MpcState::Ones();
-  EXPECT_EQ(allocations_in([&] { discretizer.discretize(s, dm); }), 0);
-  EXPECT_EQ(allocations_in([&] { prediction.update(dm); }), 0);
-  EXPECT_EQ(allocations_in([&] { prediction.free_response(mpc_state(s), free); }), 0);
-  EXPECT_EQ(allocations_in([&] { prediction.forced_response(U, forced); }), 0);
-  EXPECT_EQ(allocations_in([&] { prediction.hessian(weights, 1.0, H); }), 0);
-  EXPECT_EQ(allocations_in([&] { prediction.gradient(weights, free, g); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { discretizer.discretize(s, dm); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { prediction.update(dm); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { prediction.free_response(mpc_state(s), free); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { prediction.forced_response(U, forced); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { prediction.hessian(weights, 1.0, H); }), 0);
+  EXPECT_EQ(test::allocations_during([&] { prediction.gradient(weights, free, g); }), 0);
 }
 
-TEST(MpcAllocation, TheQpSolveAllocatesNothing) {
+TEST_F(MpcAllocation, TheQpSolveAllocatesNothing) {
   // Isolates the solver inside step(): the MPC's own QP, solved again cold and warm.
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());
@@ -105,12 +83,13 @@ TEST(MpcAllocation, TheQpSolveAllocatesNothing) {
   qp::Result result;
   solver.solve(problem, result);
   const qp::ActiveSet guess = solver.active_set();
-  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "qp::DenseSolver::solve";
-  EXPECT_EQ(allocations_in([&] { solver.solve(problem, guess, result); }), 0)
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(problem, result); }), 0)
+      << "qp::DenseSolver::solve";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(problem, guess, result); }), 0)
       << "qp::DenseSolver::solve (warm)";
 }
 
-TEST(MpcAllocation, TheRateLimitedSolveAllocatesNothing) {
+TEST_F(MpcAllocation, TheRateLimitedSolveAllocatesNothing) {
   // The default solver of step(), alone: cold, hot (shifted), from a guess, at the iteration
   // cap, and on an infeasible problem. (This program is the one that counts malloc, so the QP
   // layer's solver is checked here too.)
@@ -132,16 +111,18 @@ TEST(MpcAllocation, TheRateLimitedSolveAllocatesNothing) {
   ASSERT_GT(result.iterations, 3);
   const qp::ActiveSet guess = solver.active_set();
   const VectorX x = result.x;
-  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "cold";
-  EXPECT_EQ(allocations_in([&] { solver.solve_shifted(problem, result); }), 0) << "shifted";
-  EXPECT_EQ(allocations_in([&] { solver.solve(problem, x, guess, result); }), 0) << "guess";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(problem, result); }), 0) << "cold";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve_shifted(problem, result); }), 0)
+      << "shifted";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(problem, x, guess, result); }), 0)
+      << "guess";
   solver.settings().max_iterations = 2;
-  EXPECT_EQ(allocations_in([&] { solver.solve(problem, result); }), 0) << "capped";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(problem, result); }), 0) << "capped";
   EXPECT_EQ(result.status, qp::Status::iteration_limit);
   qp::Problem infeasible = problem;
   infeasible.lA(0) = 20000.0;
   infeasible.uA(0) = 20001.0;
-  EXPECT_EQ(allocations_in([&] { solver.solve(infeasible, result); }), 0) << "infeasible";
+  EXPECT_EQ(test::allocations_during([&] { solver.solve(infeasible, result); }), 0) << "infeasible";
   EXPECT_EQ(result.status, qp::Status::infeasible);
 }
 

@@ -17,6 +17,7 @@
 #include "cdpr/sim/simulation.hpp"
 #include "control/mpc_test_support.hpp"
 #include "support/matrix_compare.hpp"
+#include "support/short_loops.hpp"
 
 namespace cdpr::control {
 namespace {
@@ -297,6 +298,7 @@ TEST(Mpc, PaperScenarioClosedLoopRespectsEveryLimit) {
   config.control_period = kPeriod;
   config.substeps = 10;
   config.disturbances.push_back({2.0, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  if (test::kShortLoops) config.duration = 2.5;  // through the gust; its recovery is not checked
 
   TimedMpc timed(mpc);
   timed.build_us.reserve(7000);
@@ -350,7 +352,9 @@ TEST(Mpc, PaperScenarioClosedLoopRespectsEveryLimit) {
     if (rec.time[k] >= 2.9 && rec.time[k] <= 3.0) after = std::max(after, rec.error_translation[k]);
   }
   EXPECT_LT(metrics.max_translation_error, 1e-2);
-  EXPECT_LT(after, peak);
+  if (!test::kShortLoops) {
+    EXPECT_LT(after, peak);
+  }
 }
 
 }  // namespace

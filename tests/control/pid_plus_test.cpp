@@ -14,20 +14,15 @@
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/sim/record.hpp"
 #include "cdpr/sim/simulation.hpp"
+#include "control/paper_gust_check.hpp"
 #include "sim/paper_setup.hpp"
 #include "support/matrix_compare.hpp"
+#include "support/short_loops.hpp"
 
 namespace cdpr::control {
 namespace {
 
 constexpr double kPeriod = 1e-3;
-
-trajectory::LineTrajectory static_reference(double hold = 3.0) {
-  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
-  c.goal = c.start;
-  c.hold = hold;
-  return trajectory::LineTrajectory(c);
-}
 
 // Displaces a pose by δ = [δp; δφ] (δφ a world-frame rotation vector, like ω).
 model::PlatformPose displaced(const model::PlatformPose& pose, const Vector6& delta) {
@@ -46,7 +41,7 @@ Vector6 first_step_wrench(PidPlusController& controller, const trajectory::Traje
 }
 
 TEST(PidPlus, OnTheReferenceTheWrenchIsTheComputedTorqueFeedForward) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
   PidPlusController controller(model, test::paper_pid_plus_gains(8), kPeriod);
   const double t = 0.5;  // accelerating and moving
@@ -72,8 +67,8 @@ TEST(PidPlus, OnTheReferenceTheWrenchIsTheComputedTorqueFeedForward) {
 TEST(PidPlus, ProportionalTermRestoresAndMatchesTheLengthJacobian) {
   // f + g(x) = W·K_p·(l(x) − l_d) ≈ −W·K_p·Wᵀ·δx for a small displacement δx from a static
   // reference, and δxᵀ(f + g) < 0: the pose error is pushed back, whatever its direction.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference();
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference();
   PidPlusGains gains = test::paper_pid_plus_gains(8);
   gains.kp << 70000, 72000, 69000, 75000, 71000, 68000, 73000, 74000;  // distinct per cable
   gains.kd.setZero();
@@ -99,8 +94,8 @@ TEST(PidPlus, ProportionalTermRestoresAndMatchesTheLengthJacobian) {
 
 TEST(PidPlus, DerivativeTermDampsTheLengthRates) {
   // At the reference pose with a twist v and a static reference: f = −g + W·K_d·(−Wᵀ·v) exactly.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference();
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference();
   PidPlusGains gains = test::paper_pid_plus_gains(8);
   gains.kd << 1000, 2000, 3000, 4000, 5000, 6000, 7000, 8000;
   PidPlusController controller(model, gains, kPeriod);
@@ -121,8 +116,8 @@ TEST(PidPlus, DerivativeTermDampsTheLengthRates) {
 TEST(PidPlus, IntegralIsTheRectangleRuleOverPreviousPeriods) {
   // Held at one displaced pose, step n sees ∫e = n·T·e (the first step sees 0), so
   // f_n − f_0 = n·T·W·K_i·e; reset() clears it.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference();
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference();
   PidPlusController controller(model, test::paper_pid_plus_gains(8), kPeriod);
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   Vector6 delta;
@@ -150,7 +145,7 @@ TEST(PidPlus, IntegralIsTheRectangleRuleOverPreviousPeriods) {
 }
 
 TEST(PidPlus, RejectsGainsOfTheWrongSize) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   PidPlusGains gains = test::paper_pid_plus_gains(7);
   EXPECT_THROW(PidPlusController(model, gains, kPeriod), ArgumentError);
   EXPECT_THROW(PidPlusController(model, test::paper_pid_plus_gains(8), 0.0), ArgumentError);
@@ -162,20 +157,22 @@ TEST(PidPlus, AnInitialPushDecays) {
   // With K_p = K_i = K_d = k·I the Cartesian loop is M·s³ + k·WWᵀ·(s² + s + 1) = 0: for large k
   // two poles sit near s² + s + 1 = 0 (time constant 2 s, lightly oscillatory — the slow,
   // oscillatory settling the paper reports), so 12 s leave e^−6 ≈ 0.25 % of the push.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference(12.0);
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference(12.0);
   PidPlusController controller(model, test::paper_pid_plus_gains(8), kPeriod);
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   Vector6 delta;
   delta << 5e-3, -3e-3, 4e-3, 3e-3, -2e-3, 4e-3;
   TwistVector push;
   push << 0.01, -0.006, 0.008, 0.006, -0.004, 0.008;  // along δ: moving further away
-  const test::LoopErrors errors =
-      test::run_loop_from(*model, controller, reference, displaced(rest, delta), push, 12.0);
+  const test::LoopErrors errors = test::run_loop_from(
+      *model, controller, reference, displaced(rest, delta), push, test::loop_seconds(12.0, 1.0));
   const double initial = errors.translation.front();
   EXPECT_NEAR(initial, delta.head<3>().norm(), 1e-12);
-  EXPECT_LT(errors.translation.back(), 0.01 * initial);
-  EXPECT_LT(errors.rotation.back(), 0.01 * errors.rotation.front());
+  if (!test::kShortLoops) {
+    EXPECT_LT(errors.translation.back(), 0.01 * initial);
+    EXPECT_LT(errors.rotation.back(), 0.01 * errors.rotation.front());
+  }
   for (const VectorX& tau : errors.tensions) {
     EXPECT_GE(tau.minCoeff(), 100.0);
     EXPECT_LE(tau.maxCoeff(), 14000.0);
@@ -183,41 +180,13 @@ TEST(PidPlus, AnInitialPushDecays) {
 }
 
 TEST(PidPlus, PaperScenarioTracksAndRejectsTheGust) {
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  const auto model = test::standin_robot();
   PidPlusController controller(model, test::paper_pid_plus_gains(8), kPeriod);
-  const sim::SimulationConfig config = test::paper_simulation();
-  const sim::SimulationResult result = sim::simulate(*model, reference, controller, config);
-  ASSERT_EQ(result.status, sim::SimulationStatus::completed) << result.message;
-  const sim::Record& r = result.record;
-  const sim::Metrics metrics = sim::compute_metrics(r, config.control_period);
-
-  EXPECT_GE(metrics.min_tension, 100.0);
-  EXPECT_LE(metrics.max_tension, 14000.0);
-  // Error just before the gust, its peak after it and the error at the end of the hold.
-  const auto at = [&](double t) {
-    return static_cast<std::size_t>(std::llround(t / config.control_period));
-  };
-  const double before = *std::max_element(r.error_translation.begin() + at(1.5),
-                                          r.error_translation.begin() + at(2.0));
-  const double peak = *std::max_element(r.error_translation.begin() + at(2.0),
-                                        r.error_translation.begin() + at(2.6));
-  const double last = r.error_translation.back();
-  EXPECT_LT(metrics.max_translation_error, 5e-3);
-  EXPECT_GT(peak, 2.0 * before);  // the gust is visible...
-  EXPECT_LT(last, 0.2 * peak);    // ...and rejected
-  EXPECT_LT(metrics.max_rotation_error, 5e-3);
-  for (const ControlDiagnostics& d : r.diagnostics)
+  const test::PaperGustRun run =
+      test::expect_tracks_and_rejects_the_paper_gust(*model, controller, "PID+");
+  // With the paper's gains on the 1000 kg platform the distribution never falls back.
+  for (const ControlDiagnostics& d : run.result.record.diagnostics)
     EXPECT_EQ(d.tension_case, tension::TensionCase::exact);
-  std::cout << "PID+ metrics: max_e " << metrics.max_translation_error << " rms_e "
-            << metrics.rms_translation_error << " max_rot " << metrics.max_rotation_error
-            << " rms_rot " << metrics.rms_rotation_error << " max_tau " << metrics.max_tension
-            << " min_tau " << metrics.min_tension << " max_rate " << metrics.max_tension_rate
-            << " max_rms_rate " << metrics.max_rms_tension_rate << " energy " << metrics.energy
-            << " time_us median " << metrics.control_time_us.median << " p99 "
-            << metrics.control_time_us.p99 << " max " << metrics.control_time_us.max << " | before "
-            << before << " peak " << peak << " last " << last << " duration " << result.stop_time
-            << "\n";
 }
 
 }  // namespace

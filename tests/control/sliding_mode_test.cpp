@@ -13,18 +13,13 @@
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/sim/record.hpp"
 #include "cdpr/sim/simulation.hpp"
+#include "control/paper_gust_check.hpp"
 #include "sim/paper_setup.hpp"
 #include "support/matrix_compare.hpp"
+#include "support/short_loops.hpp"
 
 namespace cdpr::control {
 namespace {
-
-trajectory::LineTrajectory static_reference(double hold = 3.0) {
-  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
-  c.goal = c.start;
-  c.hold = hold;
-  return trajectory::LineTrajectory(c);
-}
 
 struct StepOutput {
   Vector6 wrench, surface;
@@ -45,7 +40,7 @@ StepOutput one_step(SlidingModeController& controller, const trajectory::Traject
 }
 
 TEST(SlidingMode, OnTheReferenceTheWrenchIsTheComputedTorqueFeedForward) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
   SlidingModeController controller(model, test::paper_smc_gains());
   const double t = 1.3;
@@ -65,8 +60,8 @@ TEST(SlidingMode, OnTheReferenceTheWrenchIsTheComputedTorqueFeedForward) {
 TEST(SlidingMode, SurfaceUsesTheRotationVectorOfRdRt) {
   // R = exp(−φ₀)·R_d gives R_d·Rᵀ = exp(φ₀): the rotational error is φ₀ (world frame), even for
   // an error far outside the small-angle range, and at rest s = e.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference();
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference();
   SlidingModeController controller(model, test::paper_smc_gains());
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   const Vector3 phi0(0.3, -0.5, 0.8);
@@ -79,8 +74,8 @@ TEST(SlidingMode, SurfaceUsesTheRotationVectorOfRdRt) {
 }
 
 TEST(SlidingMode, WrenchTermsInsideAndOutsideTheBoundaryLayer) {
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference();
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference();
   SlidingModeGains gains = test::paper_smc_gains();
   gains.ce << 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3;  // distinct per axis, so mix-ups show
   gains.cd << 30, 31, 32, 33, 34, 35;
@@ -128,15 +123,15 @@ TEST(SlidingMode, WrenchTermsInsideAndOutsideTheBoundaryLayer) {
 TEST(SlidingMode, RejectsNegativeGains) {
   SlidingModeGains gains = test::paper_smc_gains();
   gains.boundary_rotation = -1.0;
-  EXPECT_THROW(SlidingModeController(test::hephaestus_standin(), gains), ArgumentError);
+  EXPECT_THROW(SlidingModeController(test::standin_robot(), gains), ArgumentError);
   EXPECT_THROW(SlidingModeController(nullptr, test::paper_smc_gains()), ArgumentError);
 }
 
 TEST(SlidingMode, AnInitialPushDecays) {
   // Per axis ë + (C_d + Q·C_e)·ė + Q·e + K·sat(s) = 0: for rotation (s inside Δ_r) the slow pole
   // is ≈ −1.15 s⁻¹, so 6 s leave ≈ 0.1 % of the push; translation (K/Δ_t = 333 s⁻²) is faster.
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference = static_reference(6.0);
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference(6.0);
   SlidingModeController controller(model, test::paper_smc_gains());
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   Vector6 delta;
@@ -146,9 +141,11 @@ TEST(SlidingMode, AnInitialPushDecays) {
   const model::PlatformPose start{rest.position_world + delta.head<3>(),
                                   rotation_from_vector(delta.tail<3>()) * rest.rotation};
   const test::LoopErrors errors =
-      test::run_loop_from(*model, controller, reference, start, push, 6.0);
-  EXPECT_LT(errors.translation.back(), 0.01 * errors.translation.front());
-  EXPECT_LT(errors.rotation.back(), 0.01 * errors.rotation.front());
+      test::run_loop_from(*model, controller, reference, start, push, test::loop_seconds(6.0, 1.0));
+  if (!test::kShortLoops) {
+    EXPECT_LT(errors.translation.back(), 0.01 * errors.translation.front());
+    EXPECT_LT(errors.rotation.back(), 0.01 * errors.rotation.front());
+  }
   for (const VectorX& tau : errors.tensions) {
     EXPECT_GE(tau.minCoeff(), 100.0);
     EXPECT_LE(tau.maxCoeff(), 14000.0);
@@ -156,38 +153,9 @@ TEST(SlidingMode, AnInitialPushDecays) {
 }
 
 TEST(SlidingMode, PaperScenarioTracksAndRejectsTheGust) {
-  const auto model = test::hephaestus_standin();
-  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  const auto model = test::standin_robot();
   SlidingModeController controller(model, test::paper_smc_gains());
-  const sim::SimulationConfig config = test::paper_simulation();
-  const sim::SimulationResult result = sim::simulate(*model, reference, controller, config);
-  ASSERT_EQ(result.status, sim::SimulationStatus::completed) << result.message;
-  const sim::Record& r = result.record;
-  const sim::Metrics metrics = sim::compute_metrics(r, config.control_period);
-
-  EXPECT_GE(metrics.min_tension, 100.0);
-  EXPECT_LE(metrics.max_tension, 14000.0);
-  const auto at = [&](double t) {
-    return static_cast<std::size_t>(std::llround(t / config.control_period));
-  };
-  const double before = *std::max_element(r.error_translation.begin() + at(1.5),
-                                          r.error_translation.begin() + at(2.0));
-  const double peak = *std::max_element(r.error_translation.begin() + at(2.0),
-                                        r.error_translation.begin() + at(2.6));
-  const double last = r.error_translation.back();
-  EXPECT_LT(metrics.max_translation_error, 5e-3);
-  EXPECT_GT(peak, 2.0 * before);
-  EXPECT_LT(last, 0.2 * peak);
-  EXPECT_LT(metrics.max_rotation_error, 5e-3);
-  std::cout << "SMC metrics: max_e " << metrics.max_translation_error << " rms_e "
-            << metrics.rms_translation_error << " max_rot " << metrics.max_rotation_error
-            << " rms_rot " << metrics.rms_rotation_error << " max_tau " << metrics.max_tension
-            << " min_tau " << metrics.min_tension << " max_rate " << metrics.max_tension_rate
-            << " max_rms_rate " << metrics.max_rms_tension_rate << " energy " << metrics.energy
-            << " time_us median " << metrics.control_time_us.median << " p99 "
-            << metrics.control_time_us.p99 << " max " << metrics.control_time_us.max << " | before "
-            << before << " peak " << peak << " last " << last << " duration " << result.stop_time
-            << "\n";
+  test::expect_tracks_and_rejects_the_paper_gust(*model, controller, "SMC");
 }
 
 }  // namespace

@@ -1,69 +1,18 @@
-// solve() must not touch the heap for problems of the constructed size. Proof: this program
-// replaces the C allocator entry points (malloc, calloc, realloc, memalign family), which
-// operator new and Eigen's aligned allocator both end in, and counts calls while armed.
+// solve() must not touch the heap for problems of the constructed size. Proof: the counting
+// allocator of support/allocation_counter.hpp sees every heap allocation while armed.
 #include <gtest/gtest.h>
-
-#include <cstddef>
-#include <cstdlib>
 
 #include "cdpr/qp/dense_solver.hpp"
 #include "qp_problems.hpp"
-
-namespace {
-volatile bool g_counting = false;
-volatile long g_allocations = 0;
-// Not inlined, so that a debugger can break on it to find an offending allocation.
-[[gnu::noinline]] void allocation_seen() { g_allocations = g_allocations + 1; }
-inline void count() {
-  if (g_counting) allocation_seen();
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out ? 0 : 12;  // ENOMEM
-}
-}
+#include "support/allocation_counter.hpp"
 
 namespace cdpr::qp {
 namespace {
 
-long allocations_during(const auto& work) {
-  g_allocations = 0;
-  g_counting = true;
-  work();
-  g_counting = false;
-  return g_allocations;
-}
+using DenseSolverNoAllocation = test::AllocationTest;
+using test::allocations_during;
 
-TEST(DenseSolverNoAllocation, TheCounterSeesEigenAndNewAllocations) {
+TEST_F(DenseSolverNoAllocation, TheCounterSeesEigenAndNewAllocations) {
   // Positive control: without it a broken counter would make the real test pass vacuously.
   EXPECT_GE(allocations_during([] {
               VectorX v(100);
@@ -78,7 +27,7 @@ TEST(DenseSolverNoAllocation, TheCounterSeesEigenAndNewAllocations) {
             1);
 }
 
-TEST(DenseSolverNoAllocation, MpcLikeSolvesAllocateNothing) {
+TEST_F(DenseSolverNoAllocation, MpcLikeSolvesAllocateNothing) {
   test::MpcLikeQp mpc = test::mpc_like_qp(5);
   DenseSolver solver(160, 160, 0);  // compute_certificate on: the certificate is included
   Result res;
@@ -91,7 +40,7 @@ TEST(DenseSolverNoAllocation, MpcLikeSolvesAllocateNothing) {
   EXPECT_EQ(res.status, Status::solved);
 }
 
-TEST(DenseSolverNoAllocation, TensionSolvesAllocateNothing) {
+TEST_F(DenseSolverNoAllocation, TensionSolvesAllocateNothing) {
   const test::TensionQp t = test::tension_qp(2, true);
   DenseSolver exact(8, 0, 6), fallback(8, 0, 0);
   Result a, b;
@@ -106,7 +55,7 @@ TEST(DenseSolverNoAllocation, TensionSolvesAllocateNothing) {
   EXPECT_TRUE(b.solved());
 }
 
-TEST(DenseSolverNoAllocation, InfeasibleAndFailedSolvesAllocateNothing) {
+TEST_F(DenseSolverNoAllocation, InfeasibleAndFailedSolvesAllocateNothing) {
   test::PlantedOptions o;
   o.n = 20;
   o.m = 30;

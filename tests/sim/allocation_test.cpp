@@ -1,56 +1,33 @@
 // Per-step code allocates nothing after setup: the plant's period, the PID+ and SMC steps and a
-// whole simulate() loop beyond its setup. A counting malloc (this test program only) sees every
-// heap allocation made while counting is on.
+// whole simulate() loop beyond its setup. The counting allocator of support/allocation_counter.hpp
+// sees every heap allocation made while counting is on.
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
 
 #include "cdpr/sim/plant.hpp"
 #include "sim/paper_setup.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-// Eigen allocates with std::malloc and operator new ends in malloc too, so counting malloc sees
-// both. glibc lets a program interpose malloc and exports the real one as __libc_malloc.
-extern "C" void* __libc_malloc(std::size_t size) noexcept;
-extern "C" void* malloc(std::size_t size) noexcept {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
+#include "support/allocation_counter.hpp"
 
 namespace cdpr::sim {
 namespace {
 
-//! Counts heap allocations made by `body`.
-template <class F>
-long allocations_in(F&& body) {
-  allocations = 0;
-  counting = true;
-  body();
-  counting = false;
-  return allocations.load();
-}
+using Allocation = test::AllocationTest;
 
-TEST(Allocation, CountingWorks) {
-  EXPECT_GE(allocations_in([] {
+TEST_F(Allocation, CountingWorks) {
+  EXPECT_GE(test::allocations_during([] {
               VectorX v(100);
               v.setZero();
             }),
             1);
 }
 
-TEST(Allocation, PlantAdvanceAllocatesNothing) {
-  const auto model = test::hephaestus_standin();
+TEST_F(Allocation, PlantAdvanceAllocatesNothing) {
+  const auto model = test::standin_robot();
   Plant plant(*model);
   plant.set_state(model::PlatformPose::from_vector(test::paper_trajectory().start),
                   TwistVector::Zero());
   const VectorX tensions = VectorX::Constant(8, 1500.0);
   const std::vector<Disturbance> gusts = test::paper_simulation().disturbances;
-  EXPECT_EQ(allocations_in([&] {
+  EXPECT_EQ(test::allocations_during([&] {
               for (int k = 0; k < 20; ++k)
                 plant.advance(1.99 + k * 1e-3, 1e-3, 10, tensions, gusts);
             }),
@@ -59,7 +36,7 @@ TEST(Allocation, PlantAdvanceAllocatesNothing) {
 
 template <class C>
 void expect_steps_allocate_nothing(C& controller) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
   const trajectory::TrajectorySample start = reference.sample(0.0);
   const control::PlatformState state0 =
@@ -69,7 +46,7 @@ void expect_steps_allocate_nothing(C& controller) {
   control::ControlDiagnostics diagnostics;
   controller.step(0.0, state0, reference, tensions, diagnostics);  // first step may size things
   EXPECT_EQ(
-      allocations_in([&] {
+      test::allocations_during([&] {
         for (int k = 1; k < 50; ++k) {
           const trajectory::TrajectorySample s = reference.sample(k * 0.02);
           // Off the reference so every term is active.
@@ -82,26 +59,25 @@ void expect_steps_allocate_nothing(C& controller) {
       << controller.name();
 }
 
-TEST(Allocation, PidPlusStepAllocatesNothing) {
-  control::PidPlusController controller(test::hephaestus_standin(), test::paper_pid_plus_gains(8),
-                                        1e-3);
+TEST_F(Allocation, PidPlusStepAllocatesNothing) {
+  control::PidPlusController controller(test::standin_robot(), test::paper_pid_plus_gains(8), 1e-3);
   expect_steps_allocate_nothing(controller);
 }
 
-TEST(Allocation, SlidingModeStepAllocatesNothing) {
-  control::SlidingModeController controller(test::hephaestus_standin(), test::paper_smc_gains());
+TEST_F(Allocation, SlidingModeStepAllocatesNothing) {
+  control::SlidingModeController controller(test::standin_robot(), test::paper_smc_gains());
   expect_steps_allocate_nothing(controller);
 }
 
-TEST(Allocation, SimulateAllocatesOnlyInItsSetup) {
+TEST_F(Allocation, SimulateAllocatesOnlyInItsSetup) {
   // The allocations of a run do not grow with its length.
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
   control::SlidingModeController controller(model, test::paper_smc_gains());
   auto run = [&](double duration) {
     SimulationConfig config = test::paper_simulation();
     config.duration = duration;
-    return allocations_in([&] { simulate(*model, reference, controller, config); });
+    return test::allocations_during([&] { simulate(*model, reference, controller, config); });
   };
   run(0.05);  // a warm-up: workspaces that grow once (inside the QP solver) have grown
   const long short_run = run(0.05);

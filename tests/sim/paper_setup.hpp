@@ -1,7 +1,8 @@
 #pragma once
 //! The paper's disturbance study (scenarios/paper_disturbance.yaml on
 //! robots/hephaestus_standin.yaml), built in code from the numbers of those files so the control
-//! and sim tests do not depend on the file loaders. Keep in step with the two YAML files.
+//! and sim tests do not depend on the file loaders. Keep in step with the two YAML files. The robot
+//! and the trajectory are support/standin.hpp's.
 #include <memory>
 
 #include "cdpr/control/pid_plus.hpp"
@@ -15,9 +16,13 @@
 
 namespace cdpr::test {
 
-inline model::RobotDescription hephaestus_standin_description() { return standin_description(); }
-
-inline std::shared_ptr<const model::RobotModel> hephaestus_standin() { return standin_robot(); }
+//! The paper trajectory's start pose held for `hold` s: a static reference.
+inline trajectory::LineTrajectory static_paper_reference(double hold = 3.0) {
+  trajectory::LineTrajectoryConfig c = paper_trajectory();
+  c.goal = c.start;
+  c.hold = hold;
+  return trajectory::LineTrajectory(c);
+}
 
 inline sim::SimulationConfig paper_simulation() {
   sim::SimulationConfig c;

@@ -14,7 +14,7 @@ namespace {
 TEST(PaperSetup, MatchesTheExampleFiles) {
   const io::Scenario scenario = io::load_scenario(example_scenario());
   const model::RobotDescription& file = scenario.robot->description();
-  const model::RobotDescription code = hephaestus_standin_description();
+  const model::RobotDescription code = standin_description();
   EXPECT_EQ(file.gravity, code.gravity);
   EXPECT_EQ(file.mass, code.mass);
   EXPECT_TRUE(matrices_near(file.com_platform, code.com_platform, 0.0));
@@ -60,7 +60,7 @@ TEST(PaperSetup, ARunFromTheFilesEqualsTheRunFromTheCode) {
   const io::Scenario scenario = io::load_scenario(example_scenario());
   const trajectory::LineTrajectory reference_file(scenario.trajectory);
   const trajectory::LineTrajectory reference_code(paper_trajectory());
-  const auto robot = hephaestus_standin();
+  const auto robot = standin_robot();
   for (const char* name : {"pid_plus", "smc"}) {
     sim::SimulationConfig config = scenario.simulation;
     config.duration = 2.5;  // through the gust

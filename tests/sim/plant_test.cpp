@@ -19,7 +19,7 @@ namespace {
 
 // A platform with a CoM offset and a non-diagonal inertia, cables slack-able (τmin = 0).
 model::RobotModel free_body(double gravity) {
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.gravity = gravity;
   d.mass = 250.0;
   d.com_platform = Vector3(0.12, -0.31, 0.07);
@@ -126,7 +126,7 @@ TEST(Plant, FreeFallFollowsTheParabolaOfTheCom) {
 }
 
 TEST(Plant, StaticTensionsHoldThePlatformStill) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const model::PlatformPose pose = model::PlatformPose::from_vector(test::paper_trajectory().start);
   const model::CableState cables = model::cable_state(*model, pose);
   model::DynamicsTerms terms;
@@ -162,7 +162,7 @@ double distance(const Plant& a, const Plant& b) {
 TEST(Plant, IntegratorIsFourthOrder) {
   // A tumbling platform under gravity, constant cable tensions and a constant disturbance: every
   // term of eq. (1) is active, and no step size resolves the motion exactly.
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const model::PlatformPose pose = tilted_pose();
   VectorX tensions(model->num_cables());
   tensions << 3000, 5200, 4100, 2500, 900, 1700, 1300, 2200;
@@ -189,7 +189,7 @@ TEST(Plant, AdvanceHoldsTheDisturbanceOverEachSubStepAtItsMidpoint) {
   // A gust that covers only the second half of the period: with 2 sub-steps the first sub-step
   // (midpoint 0.25 T) sees nothing and the second (midpoint 0.75 T) sees all of it, which is the
   // same as two explicit steps.
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const model::PlatformPose pose = model::PlatformPose::from_vector(test::paper_trajectory().start);
   const VectorX tensions = VectorX::Constant(model->num_cables(), 2000.0);
   Disturbance gust;

@@ -23,7 +23,7 @@ namespace cdpr::sim {
 namespace {
 
 model::RobotModel standin_with_com(const Vector3& com) {
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.com_platform = com;
   return model::RobotModel(d);
 }
@@ -111,7 +111,7 @@ TEST(StaticCapacityMargin, StandInAtRandomPosesAgreesWithBisection) {
   std::mt19937 rng(11);
   int checked = 0, infeasible = 0;
   for (int trial = 0; trial < 200 && checked < 30; ++trial) {
-    model::RobotDescription d = test::hephaestus_standin_description();
+    model::RobotDescription d = test::standin_description();
     d.com_platform = test::uniform_vector(rng, -1.0, 1.0);
     d.mass = test::uniform(rng, 200.0, 3000.0);
     const model::RobotModel robot(d);
@@ -175,7 +175,7 @@ TEST(Preflight, PrintedComOffsetOfFiveMetresLeavesAThinMargin) {
 // Zero gravity and τmin = 0: τ = 0 holds the platform anywhere, so only the geometric checks
 // can refuse a task.
 model::RobotDescription weightless_standin() {
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.gravity = 0.0;
   for (auto& c : d.cables) c.tension_min = 0.0;
   return d;

@@ -97,7 +97,7 @@ TEST(DisturbanceAt, SumsTheActiveWrenchesOverHalfOpenWindows) {
 }
 
 TEST(Simulate, SamplesEveryPeriodFromZeroToTheRoundedDuration) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(0.5);
   HoldController controller(model);
   SimulationConfig config;
@@ -123,7 +123,7 @@ TEST(Simulate, SamplesEveryPeriodFromZeroToTheRoundedDuration) {
 }
 
 TEST(Simulate, StartsAtRestAtTheReferenceStartAndRecordsConsistently) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   trajectory::LineTrajectoryConfig c = test::paper_trajectory();
   c.start << 2.0, -1.0, 4.0, 0.05, -0.03, 0.1;  // a tilted start, so rotations are exercised
   c.goal = c.start;
@@ -162,7 +162,7 @@ TEST(Simulate, StartsAtRestAtTheReferenceStartAndRecordsConsistently) {
 TEST(Simulate, GustImpulseChangesTheMomentumByItsIntegral) {
   // Hold tensions balance gravity, so over a short gust the CoM momentum changes by ∫F dt alone
   // (the cable forces change only with the tiny displacement).
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(0.2);
   HoldController controller(model);
   SimulationConfig config;
@@ -185,7 +185,7 @@ TEST(Simulate, GustImpulseChangesTheMomentumByItsIntegral) {
 }
 
 TEST(Simulate, StopsWithAPartialRecordWhenThePlatformFalls) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(2.0);
   ConstantController slack(model->tension_min());  // 8 × 100 N against 9.81 kN of weight
   SimulationConfig config;
@@ -205,7 +205,7 @@ TEST(Simulate, StopsWithAPartialRecordWhenThePlatformFalls) {
 }
 
 TEST(Simulate, StopsWhenTheStateIsNotFinite) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(1.0);
   ConstantController broken(
       VectorX::Constant(model->num_cables(), std::numeric_limits<double>::quiet_NaN()));
@@ -217,7 +217,7 @@ TEST(Simulate, StopsWhenTheStateIsNotFinite) {
 }
 
 TEST(Simulate, RejectsAnInvalidConfig) {
-  const auto model = test::hephaestus_standin();
+  const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(1.0);
   HoldController controller(model);
   SimulationConfig config;
