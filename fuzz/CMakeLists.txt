@@ -1,13 +1,15 @@
-# libFuzzer targets of the YAML loaders (-DCDPR_BUILD_FUZZERS=ON with clang; scripts/fuzz.sh
-# configures a separate build folder for them). Every cdpr layer is compiled with coverage
-# instrumentation and ASan + UBSan, so that findings inside cdpr code are seen, not only crashes.
+# libFuzzer targets of the YAML loaders (-DCDPR_BUILD_FUZZERS=ON with clang;
+# scripts/configure-sanitizer-tree.sh sets up the folder that builds them beside the tests). Every
+# cdpr layer is compiled with coverage instrumentation and ASan + UBSan, so that findings inside
+# cdpr code are seen, not only crashes; the test programs link the same layers (the sanitizer
+# runtime provides the coverage callbacks they call). Line tables come from the build type.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CDPR_BUILD_FUZZERS needs clang (libFuzzer): configure with "
                       "-DCMAKE_CXX_COMPILER=clang++")
 endif()
 
 set(CDPR_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                    -fno-omit-frame-pointer -g)
+                    -fno-omit-frame-pointer)
 get_property(cdpr_fuzz_layers GLOBAL PROPERTY CDPR_LAYERS)
 foreach(layer ${cdpr_fuzz_layers})
   target_compile_options(${layer} PRIVATE ${CDPR_FUZZ_FLAGS})
@@ -17,7 +19,7 @@ function(cdpr_add_fuzzer name)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
   target_link_libraries(${name} PRIVATE cdpr::cdpr)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined
-                                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+                                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   # Relative robot paths of the scenario seeds resolve against the source tree's scenarios/.
   target_compile_definitions(${name} PRIVATE

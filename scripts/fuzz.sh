@@ -4,7 +4,8 @@
 # than cdpr::InputError, a multi-line error message, a hang (> 5 s per input) or > 2 GB of memory.
 #   FUZZ_SECONDS   total fuzzing time, shared by the targets (default 60; concurrent when there
 #                  is a core per target)
-#   FUZZ_BUILD     build folder (default build-fuzz)
+#   FUZZ_BUILD     build folder (default build-fuzz; test.sh passes its sanitizer tree)
+#   FUZZ_CXX       clang++ to use when the folder is configured here
 # Findings are kept in $FUZZ_BUILD/findings/ (reproduce: $FUZZ_BUILD/fuzz/TARGET FILE).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,17 +16,12 @@ targets=(robot_file_fuzz scenario_file_fuzz)
 per_target=$(( total / ${#targets[@]} ))
 (( per_target >= 1 )) || per_target=1
 
-cxx=${FUZZ_CXX:-$(command -v clang++ || command -v clang++-14 || true)}
-if [ -z "$cxx" ]; then
-  echo "fuzz.sh: clang++ not found (Debian: apt-get install clang libclang-rt-14-dev)" >&2
-  exit 1
+# A folder configured with the fuzz targets (test.sh's sanitizer tree) is reused as it is;
+# otherwise a sanitizer tree without tests is configured.
+if ! grep -qs '^CDPR_BUILD_FUZZERS:BOOL=ON' "$build/CMakeCache.txt"; then
+  echo "== configure $build"
+  bash scripts/configure-sanitizer-tree.sh "$build" -DCDPR_BUILD_TESTS=OFF -DCDPR_BUILD_APPS=OFF
 fi
-
-echo "== configure $build ($cxx)"
-cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCDPR_NATIVE=OFF \
-  -DCDPR_BUILD_FUZZERS=ON -DCDPR_BUILD_TESTS=OFF -DCDPR_BUILD_BENCHMARKS=OFF \
-  -DCDPR_BUILD_APPS=OFF -DCDPR_WARNINGS_AS_ERRORS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 
 findings="$build/findings"

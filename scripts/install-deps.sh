@@ -4,6 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
+  ccache                         # CI: the shared-library tree reuses the Release tree's objects
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev            # independent QP solver, for the cross-check tests only

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The paper's disturbance-rejection study (Section 4) from a fresh machine: installs what it needs,
-# builds cdpr, runs every controller on the paper scenario and on the scenario where the limits
-# bind, and writes the reports under results/.
+# builds the `cdpr` tool (only it: no tests, no benchmarks), runs every controller on the paper
+# scenario and on the scenario where the limits bind, and writes the reports under results/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+BUILD_TARGETS=cdpr_cli bash scripts/build.sh
 for scenario in paper_disturbance paper_disturbance_strong; do
   [ -f "scenarios/$scenario.yaml" ] || continue
   build/bin/cdpr compare "scenarios/$scenario.yaml" --out "results/$scenario"

@@ -1,41 +1,52 @@
 #!/usr/bin/env bash
-# The whole test suite, as CI runs it: dependencies, a Release build with warnings as errors and
-# its tests, then the same tests under AddressSanitizer + UndefinedBehaviorSanitizer, then the
-# fuzz target of the YAML loaders for a bounded time.
+# The whole test suite, as CI runs it: dependencies; a Release build (portable flags, warnings as
+# errors) with every test and benchmark program, and its tests; installs of it as static and as
+# shared libraries, each used through find_package(cdpr); one clang ASan + UBSan tree that builds
+# the tests (run there with shortened closed loops) and the fuzz targets of the YAML loaders,
+# which then fuzz for a bounded time. Every test program under tests/ is found by CMake and ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs=$(nproc)
-# Each stage's header says how long the run has taken so far (CI's budget is 20 min on 2 cores).
+# Each stage's header says how long the run has taken so far (CI's budget is 25 min on 2 cores).
 stage() { echo "== $1 (at $((SECONDS / 60))m$((SECONDS % 60))s)"; }
+# ccache: the shared-library tree below compiles exactly what the Release tree compiled.
+ccache=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 stage "Release build and tests"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON "${ccache[@]}" \
+  -DCDPR_BUILD_TESTS=ON -DCDPR_BUILD_BENCHMARKS=ON -DCDPR_NATIVE=OFF -DBUILD_SHARED_LIBS=OFF >/dev/null
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
-stage "Install, then build the examples against it with find_package(cdpr)"
-prefix=$(mktemp -d)
-cmake --install build --prefix "$prefix" >/dev/null
-cmake -S examples -B build/examples -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
-cmake --build build/examples -j "$jobs" >/dev/null
-build/examples/01_inspect_pose robots/hephaestus_standin.yaml
-build/examples/02_simulate_scenario scenarios/paper_disturbance.yaml smc
-rm -rf "$prefix"
+stage "Install (static, then shared libraries); build and run the examples against each"
+check_install() {  # $1: build folder; the examples are built against its install
+  local prefix
+  prefix=$(mktemp -d)
+  cmake --install "$1" --prefix "$prefix" >/dev/null
+  cmake -S examples -B "$1/examples" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+  cmake --build "$1/examples" -j "$jobs" >/dev/null
+  "$1/examples/01_inspect_pose" robots/hephaestus_standin.yaml >/dev/null
+  "$1/examples/02_simulate_scenario" scenarios/paper_disturbance.yaml smc
+  # The installed tool runs from the install alone (with shared layers: found through its RPATH).
+  "$prefix/bin/cdpr" inspect robots/hephaestus_standin.yaml --pose 2 -1 4 0 0 0 >/dev/null
+  rm -rf "$prefix"
+}
+check_install build
+cmake -S . -B build-shared -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON "${ccache[@]}" \
+  -DBUILD_SHARED_LIBS=ON -DCDPR_BUILD_TESTS=OFF -DCDPR_BUILD_BENCHMARKS=OFF -DCDPR_NATIVE=OFF >/dev/null
+cmake --build build-shared -j "$jobs"
+check_install build-shared
 
-stage "Sanitizer build (ASan + UBSan) and tests"
-# Portable code paths (no -march=native) at -O1 with line tables: what ASan recommends, and
-# the build that also checks cdpr without AVX.
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DCDPR_SANITIZE=ON -DCDPR_NATIVE=OFF -DCDPR_WARNINGS_AS_ERRORS=ON -DCDPR_BUILD_BENCHMARKS=OFF >/dev/null
+stage "Sanitizer tree (clang, ASan + UBSan): tests and fuzz targets"
+bash scripts/configure-sanitizer-tree.sh build-sanitize
 cmake --build build-sanitize -j "$jobs"
 # MpcRealtime.* replay whole closed loops against the dense solver (≈ 150 s each under ASan):
-# they check numbers, which the Release run above does; the sanitizer run keeps every other test.
+# they check numbers, which the Release run above does; the Python study tests (label slow) do
+# not touch C++. The sanitizer run keeps every other test, its long loops shortened.
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E '^MpcRealtime\.'
 
-if [ -f scripts/fuzz.sh ]; then
-  stage "Fuzzing the YAML loaders"
-  bash scripts/fuzz.sh
-fi
+stage "Fuzzing the YAML loaders (the sanitizer tree's fuzz targets)"
+FUZZ_BUILD=build-sanitize bash scripts/fuzz.sh
 stage "done"
