@@ -29,6 +29,7 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Where the study scripts live, so that `cdpr compare` finds them from the build tree and when
 # installed. The installed location wins when it exists.
@@ -36,7 +37,7 @@ set(CDPR_PYTHON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set(CDPR_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/cdpr/python)
 
 # One static library per layer; layers point one way:
-#   core <- qp, trajectory <- model <- tension <- control <- sim <- io <- apps
+#   core <- qp, trajectory <- model <- tension <- analysis <- control <- sim <- io <- apps
 function(cdpr_add_layer name)
   cmake_parse_arguments(ARG "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -71,7 +72,8 @@ cdpr_add_layer(qp DEPS core)
 cdpr_add_layer(trajectory DEPS core)
 cdpr_add_layer(model DEPS core)
 cdpr_add_layer(tension DEPS model qp)
-cdpr_add_layer(control DEPS tension trajectory)
+cdpr_add_layer(analysis DEPS tension trajectory PRIVATE_LIBS Threads::Threads)
+cdpr_add_layer(control DEPS analysis trajectory)
 cdpr_add_layer(sim DEPS control)
 cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(cdpr_io PRIVATE

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "cdpr/analysis/preflight.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/scenario_file.hpp"
-#include "cdpr/sim/preflight.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     cdpr::sim::PreflightSettings settings;
     settings.max_samples = 20;  // bounded work per input
     const cdpr::sim::PreflightReport report =
-        cdpr::sim::preflight(*scenario.robot, reference, scenario.tension, settings);
+        cdpr::analysis::preflight(*scenario.robot, reference, scenario.tension, settings);
     if (report.summary().find('\n') != std::string::npos) std::abort();
   } catch (const cdpr::InputError& error) {
     const std::string message = error.what();

@@ -29,7 +29,7 @@ function(cdpr_add_layer_tests layer)
   gtest_discover_tests(cdpr_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endfunction()
 
-foreach(layer core trajectory model tension control sim io)
+foreach(layer core trajectory model tension analysis control sim io)
   cdpr_add_layer_tests(${layer})
 endforeach()
 

@@ -45,11 +45,30 @@ struct Scenario;
 
 namespace cdpr::cli {
 
-//! The pre-flight check (sim::preflight) of a scenario before any run: prints one line on stderr
-//! for a thin margin (a warning) or a refusal, and returns false when the task is refused and
-//! `force` is not set (the caller then exits with kExitBadInput without running anything).
+//! The pre-flight check (analysis::preflight) of a scenario before any run: prints one line on
+//! stderr for a thin margin (a warning) or a refusal, and returns false when the task is refused
+//! and `force` is not set (the caller then exits with kExitBadInput without running anything).
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force);
+
+//! Runs `python -m MODULE DIR` with the project's python/ folder on PYTHONPATH (the figures of
+//! compare and workspace); returns its exit status (127 when python cannot be started).
+int run_python_module(const std::string& module, const std::string& dir);
+
+struct WorkspaceArgs {
+  std::string robot, out;
+  std::vector<double> box;              // XMIN XMAX YMIN YMAX ZMIN ZMAX (m)
+  double step = 0.0;                    // m
+  std::vector<double> orientation;      // ROLL PITCH YAW (rad), fixed
+  std::vector<double> orientation_box;  // RMIN RMAX PMIN PMAX YMIN YMAX (rad), a grid
+  double angle_step = 0.0;              // rad, of orientation_box
+  std::vector<double> external_wrench_min, external_wrench_max;  // N, N·m
+  double moment_length = 1.0;                                    // m
+  int threads = 0;
+  bool figures = true;
+  bool quiet = false;
+};
+int run_workspace(const WorkspaceArgs& args);
 
 //! Exit statuses.
 inline constexpr int kExitOk = 0;

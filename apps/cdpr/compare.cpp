@@ -1,6 +1,3 @@
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,34 +11,9 @@
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "commands.hpp"
 
-extern char** environ;
-
 namespace cdpr::cli {
 namespace fs = std::filesystem;
 namespace {
-
-std::string python_interpreter() {
-  if (const char* env = std::getenv("CDPR_PYTHON"); env != nullptr && *env) return env;
-  // Debian's python3-matplotlib serves /usr/bin/python3; another python3 may come first on PATH.
-  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
-  return "python3";
-}
-
-//! Runs `python -m cdpr_study DIR` and returns its exit status.
-int draw_figures_and_report(const std::string& dir) {
-  const std::string python = python_interpreter();
-  const std::string pythonpath = io::study_python_dir();
-  ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
-  std::vector<std::string> args = {python, "-m", "cdpr_study", dir};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 127;
-  int status = 0;
-  if (::waitpid(pid, &status, 0) < 0) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
 
 void print_summary(const std::vector<io::RunOutput>& runs) {
   std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller", "max e [mm]",
@@ -95,7 +67,7 @@ int run_compare(const CompareArgs& args) {
   print_summary(runs);
 
   if (args.figures) {
-    const int rc = draw_figures_and_report(args.out);
+    const int rc = run_python_module("cdpr_study", args.out);
     if (rc != 0) {
       std::fprintf(stderr,
                    "cdpr: %s: the figures and report.md could not be made (python exit %d); "

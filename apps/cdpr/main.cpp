@@ -45,6 +45,38 @@ int main(int argc, char** argv) {
   bool no_figures = false;
   cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
 
+  WorkspaceArgs workspace;
+  auto* cmd_ws = app.add_subcommand(
+      "workspace", "Wrench-feasible workspace and capacity margin on a grid of poses");
+  cmd_ws->add_option("robot", workspace.robot, "robot file (YAML)")->required();
+  cmd_ws->add_option("--box", workspace.box, "XMIN XMAX YMIN YMAX ZMIN ZMAX (m)")
+      ->required()
+      ->expected(6);
+  cmd_ws->add_option("--step", workspace.step, "grid step of the positions (m)")->required();
+  cmd_ws->add_option("--orientation", workspace.orientation, "ROLL PITCH YAW (rad), default 0 0 0")
+      ->expected(3);
+  cmd_ws
+      ->add_option("--orientation-box", workspace.orientation_box,
+                   "RMIN RMAX PMIN PMAX YMIN YMAX (rad): a grid of orientations instead")
+      ->expected(6);
+  cmd_ws->add_option("--angle-step", workspace.angle_step, "grid step of --orientation-box (rad)");
+  cmd_ws
+      ->add_option("--external-wrench-min", workspace.external_wrench_min,
+                   "FX FY FZ MX MY MZ (N, N m): the box of external wrenches to resist")
+      ->expected(6);
+  cmd_ws
+      ->add_option("--external-wrench-max", workspace.external_wrench_max,
+                   "FX FY FZ MX MY MZ (N, N m)")
+      ->expected(6);
+  cmd_ws->add_option("--moment-length", workspace.moment_length,
+                     "moments are divided by it (m), default 1");
+  cmd_ws->add_option("--threads", workspace.threads, "threads (0: all cores)");
+  cmd_ws->add_option("--out", workspace.out, "output folder")->required();
+  cmd_ws->add_flag("--quiet", workspace.quiet, "no summary line on stderr");
+  bool ws_no_figures = false;
+  cmd_ws->add_flag("--no-figures", ws_no_figures,
+                   "skip the figures (CSV, summary and report only)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -57,10 +89,12 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   compare.figures = !no_figures;
+  workspace.figures = !ws_no_figures;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
     if (*cmd_cmp) return run_compare(compare);
+    if (*cmd_ws) return run_workspace(workspace);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

@@ -2,11 +2,11 @@
 #include <filesystem>
 #include <memory>
 
+#include "cdpr/analysis/preflight.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/qp_dump.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
-#include "cdpr/sim/preflight.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "commands.hpp"
 
@@ -15,16 +15,17 @@ namespace cdpr::cli {
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force) {
   const trajectory::LineTrajectory reference(scenario.trajectory);
-  const sim::PreflightReport report = sim::preflight(*scenario.robot, reference, scenario.tension);
+  const analysis::PreflightReport report =
+      analysis::preflight(*scenario.robot, reference, scenario.tension);
   const std::string line = report.summary();
   switch (report.verdict) {
-    case sim::PreflightVerdict::ok:
+    case analysis::PreflightVerdict::ok:
       return true;
-    case sim::PreflightVerdict::thin_margin:
+    case analysis::PreflightVerdict::thin_margin:
       std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s\n", scenario_file.c_str(),
                    line.c_str());
       return true;
-    case sim::PreflightVerdict::refused:
+    case analysis::PreflightVerdict::refused:
       if (force) {
         std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s; running anyway (--force)\n",
                      scenario_file.c_str(), line.c_str());

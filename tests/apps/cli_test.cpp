@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "support/paths.hpp"
 
@@ -142,6 +144,141 @@ TEST(CliSimulate, UnknownControllerIsABadInput) {
   EXPECT_EQ(count_lines(o.err), 1) << o.err;
   EXPECT_NE(o.err.find("lqr"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "metrics.json"));
+}
+
+// `cdpr workspace`: the contract's columns and keys, one row per grid pose, and `feasible` the
+// same answer as `cdpr inspect` at the same pose (the pose strings of the CSV passed back as-is).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(CliWorkspace, ContractFilesAndFeasibleAgreesWithInspect) {
+  const fs::path d = temp_dir("workspace");
+  const Output o = run("workspace '" + cdpr::test::example_robot() +
+                       "' --box -4 8 -8 8 -1 15 --step 2 --orientation 0 0 0.1 --no-figures --out '" +
+                       d.string() + "'");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto rows = csv_rows(d / "workspace.csv");
+  ASSERT_FALSE(rows.empty());
+  const std::vector<std::string> header = {"x", "y", "z", "roll", "pitch", "yaw", "feasible",
+                                           "capacity_margin", "min_static_tension",
+                                           "max_static_tension"};
+  EXPECT_EQ(rows[0], header);
+  const std::size_t poses = 7 * 9 * 9;
+  ASSERT_EQ(rows.size(), poses + 1);
+  const auto summary = nlohmann::json::parse(slurp(d / "summary.json"));
+  EXPECT_EQ(summary["poses"].get<std::size_t>(), poses);
+  std::size_t feasible = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), header.size());
+    EXPECT_EQ(rows[i][5], "0.1");
+    const bool f = rows[i][6] == "1";
+    feasible += f;
+    EXPECT_EQ(f, std::stod(rows[i][7]) >= 0.0) << "margin ≥ 0 exactly where feasible, row " << i;
+  }
+  EXPECT_EQ(summary["feasible"].get<std::size_t>(), feasible);
+  EXPECT_GT(feasible, 0u);
+  EXPECT_LT(feasible, poses);
+  EXPECT_DOUBLE_EQ(summary["feasible_fraction"].get<double>(),
+                   static_cast<double>(feasible) / static_cast<double>(poses));
+  EXPECT_DOUBLE_EQ(summary["volume"].get<double>(), static_cast<double>(feasible) * 8.0);
+  EXPECT_TRUE(fs::exists(d / "report.md"));
+
+  // Every 9th pose (feasible and infeasible ones) through `cdpr inspect`.
+  int checked_feasible = 0, checked_infeasible = 0;
+  for (std::size_t i = 1; i < rows.size(); i += 9) {
+    const auto& r = rows[i];
+    const Output in = run("inspect '" + cdpr::test::example_robot() + "' --pose " + r[0] + " " +
+                          r[1] + " " + r[2] + " " + r[3] + " " + r[4] + " " + r[5]);
+    if (in.status == 2) continue;  // a cable of zero length there: not a pose inspect can show
+    ASSERT_EQ(in.status, 0) << in.err;
+    const auto j = nlohmann::json::parse(in.out);
+    const bool f = r[6] == "1";
+    EXPECT_EQ(j["feasible"].get<bool>(), f) << "pose row " << i << " margin " << r[7];
+    ++(f ? checked_feasible : checked_infeasible);
+    if (f) {
+      double lo = 1e300, hi = -1e300;
+      for (const auto& t : j["static_tensions"]) lo = std::min(lo, t.get<double>()), hi = std::max(hi, t.get<double>());
+      EXPECT_NEAR(std::stod(r[8]), lo, 1e-6 * hi);
+      EXPECT_NEAR(std::stod(r[9]), hi, 1e-6 * hi);
+    }
+  }
+  EXPECT_GT(checked_feasible, 0);
+  EXPECT_GT(checked_infeasible, 0);
+}
+
+TEST(CliWorkspace, SameResultsWhateverTheThreadCount) {
+  const fs::path one = temp_dir("workspace_t1"), two = temp_dir("workspace_t2");
+  const std::string common = "workspace '" + cdpr::test::example_robot() +
+                             "' --box 0 4 -6 6 1 12 --step 0.5 --no-figures --quiet --out '";
+  ASSERT_EQ(run(common + one.string() + "' --threads 1").status, 0);
+  ASSERT_EQ(run(common + two.string() + "' --threads 2").status, 0);
+  EXPECT_EQ(slurp(one / "workspace.csv"), slurp(two / "workspace.csv"));
+  EXPECT_EQ(slurp(one / "summary.json"), slurp(two / "summary.json"));
+}
+
+TEST(CliWorkspace, AGustLowersTheMarginAndTheFeasibleCount) {
+  const fs::path calm = temp_dir("workspace_calm"), gust = temp_dir("workspace_gust");
+  const std::string common = "workspace '" + cdpr::test::example_robot() +
+                             "' --box 0 4 -6 6 1 12 --step 1 --no-figures --quiet --out '";
+  ASSERT_EQ(run(common + calm.string() + "'").status, 0);
+  const Output o = run(common + gust.string() +
+                       "' --external-wrench-max 5000 5000 20000 0 0 0 --moment-length 0.5");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto a = csv_rows(calm / "workspace.csv"), b = csv_rows(gust / "workspace.csv");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 1; i < a.size(); ++i)
+    EXPECT_LT(std::stod(b[i][7]), std::stod(a[i][7])) << "row " << i;
+  const auto sa = nlohmann::json::parse(slurp(calm / "summary.json"));
+  const auto sb = nlohmann::json::parse(slurp(gust / "summary.json"));
+  EXPECT_LT(sb["feasible"].get<int>(), sa["feasible"].get<int>());
+  EXPECT_DOUBLE_EQ(sb["moment_length"].get<double>(), 0.5);
+}
+
+TEST(CliWorkspace, OrientationGridAtOnePosition) {
+  const fs::path d = temp_dir("workspace_orientation");
+  const Output o = run("workspace '" + cdpr::test::example_robot() +
+                       "' --box 2 2 0 0 6.5 6.5 --step 0.1 --orientation-box -1 1 -1 1 0 0 "
+                       "--angle-step 0.25 --out '" + d.string() + "'");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto rows = csv_rows(d / "workspace.csv");
+  ASSERT_EQ(rows.size(), 9u * 9u + 1u);
+  // Level is feasible at the centre, a 1 rad tilt is not.
+  int level_feasible = -1, tilted_feasible = -1;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (std::stod(rows[i][3]) == 0.0 && std::stod(rows[i][4]) == 0.0) level_feasible = rows[i][6] == "1";
+    if (std::stod(rows[i][3]) == -1.0 && std::stod(rows[i][4]) == -1.0) tilted_feasible = rows[i][6] == "1";
+  }
+  EXPECT_EQ(level_feasible, 1);
+  EXPECT_EQ(tilted_feasible, 0);
+  EXPECT_TRUE(fs::exists(d / "workspace_slices.png")) << o.err;
+}
+
+TEST(CliWorkspace, BadGridsAreBadInputsNamingTheOption) {
+  const fs::path d = temp_dir("workspace_bad");
+  const std::string robot = "workspace '" + cdpr::test::example_robot() + "' --out '" + d.string() + "' ";
+  for (const auto& [args, option] :
+       {std::pair{"--box 0 4 -6 6 1 12 --step 0", "--step"},
+        std::pair{"--box 4 0 -6 6 1 12 --step 1", "--box XMAX"},
+        std::pair{"--box 0 4 -6 6 1 12 --step 1e-5", "--step"},
+        std::pair{"--box 0 4 -6 6 1 12 --step 1 --moment-length -1", "--moment-length"},
+        std::pair{"--box 0 4 -6 6 1 12 --step 1 --orientation-box 0 1 0 1 0 1", "--angle-step"},
+        std::pair{"--box 0 4 -6 6 1 12 --step 1 --external-wrench-min 1 0 0 0 0 0",
+                  "--external-wrench-min"}}) {
+    const Output o = run(robot + args);
+    EXPECT_EQ(o.status, 2) << args << ": " << o.err;
+    EXPECT_EQ(count_lines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(option), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(d / "workspace.csv")) << args;
+  }
 }
 
 }  // namespace

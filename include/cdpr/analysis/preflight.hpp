@@ -11,22 +11,21 @@
 //!     tensions the wrench-based controllers start from, satisfy W τ = −g within the limits
 //!     (exact case of paper eqs. 6–8); otherwise the task is refused there.
 //!
-//! Tension margin. The margin of the min-norm tensions themselves, min_i min(τ_i − τmin_i,
-//! τmax_i − τ_i), is 0 at nearly every pose, because minimising ‖τ‖ pushes some cables onto τmin
-//! (on the stand-in robot the four lower cables sit there along the whole paper path); it says
-//! nothing about how close the task is to infeasible. So the margin that decides "thin" is the
-//! static *capacity margin*
-//!
-//!   s*(x) = max { s : W τ = −g, τmin + s ≤ τ ≤ τmax − s }   (N),
-//!
-//! the largest distance from both limits that any static tension distribution can keep; s* < 0
-//! exactly when the static wrench is infeasible. It is computed by one small QP per sample
-//! (variables [τ; s], see preflight.cpp). The report also gives the min-norm tensions' headroom
-//! to τmax, min_i (τmax_i − τ_i), the number the scenario notes quote ("about 270 N" for the
-//! paper's printed CoM offset [0 5 0] m).
+//! Two margins, both minimised over the samples:
+//!   - capacity margin (N): analysis::capacity_margin(), the signed distance from the holding
+//!     wrench −g to the nearest facet of the available wrench set {W τ : τmin ≤ τ ≤ τmax}, moments
+//!     divided by 1 m — the number `cdpr workspace` maps;
+//!   - tension slack (N): s*(x) = max { s : W τ = −g, τmin + s ≤ τ ≤ τmax − s }, the largest
+//!     distance from both limits that any static tension distribution can keep; s* < 0 exactly
+//!     when the static wrench is infeasible. One small QP per sample (variables [τ; s], see
+//!     preflight.cpp). The margin of the min-norm tensions themselves, min_i min(τ_i − τmin_i,
+//!     τmax_i − τ_i), would be 0 at nearly every pose (minimising ‖τ‖ pushes some cables onto
+//!     τmin), so it cannot decide "thin"; s* can.
+//! The report also gives the min-norm tensions' headroom to τmax, min_i (τmax_i − τ_i), the number
+//! the scenario notes quote ("about 270 N" for the paper's printed CoM offset [0 5 0] m).
 //!
 //! Verdict: refused when a check fails (first failing sample); thin_margin when the smallest
-//! capacity margin is below `thin_margin_fraction` of the smallest tension range min_i (τmax_i −
+//! tension slack is below `thin_margin_fraction` of the smallest tension range min_i (τmax_i −
 //! τmin_i) — default 5 %, 695 N on the stand-in robot; ok otherwise.
 #include <string>
 
@@ -34,7 +33,7 @@
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/trajectory.hpp"
 
-namespace cdpr::sim {
+namespace cdpr::analysis {
 
 struct PreflightSettings {
   double sample_period = 0.01;     //!< s between samples of the reference
@@ -74,11 +73,16 @@ struct PreflightReport {
   int failure_cable = -1;      //!< 0-based cable, when one cable is to blame
   std::string failure_reason;  //!< what fails, one line without the time/pose
 
-  // Static capacity margin s* (N): its minimum over the samples, where it occurs, the threshold.
+  // Tension slack s* (N): its minimum over the samples, where it occurs, the threshold.
+  double tension_slack = 0.0;
+  double tension_slack_time = 0.0;
+  PoseVector tension_slack_pose = PoseVector::Zero();
+  double thin_margin_threshold = 0.0;  //!< N, compared with tension_slack
+
+  // Capacity margin (N, hyperplane shifting, as `cdpr workspace`): minimum and where.
   double capacity_margin = 0.0;
   double capacity_margin_time = 0.0;
   PoseVector capacity_margin_pose = PoseVector::Zero();
-  double thin_margin_threshold = 0.0;  //!< N
 
   // The min-norm tensions: smallest headroom to τmax (N), where, which cable (0-based).
   double min_norm_headroom = 0.0;
@@ -101,10 +105,10 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
                           const tension::TensionSettings& tension,
                           const PreflightSettings& settings = {});
 
-//! Static capacity margin s* (N) at one pose given its wrench matrix W (6×m) and the wrench the
-//! cables must produce (−g for rest); −inf when W τ = f has no solution at all (rank-deficient W
-//! with f outside its range) or the QP fails.
-double static_capacity_margin(const model::RobotModel& model, const Matrix6X& wrench_matrix,
-                              const Vector6& wrench);
+//! Tension slack s* (N) at one pose given its wrench matrix W (6×m) and the wrench the cables
+//! must produce (−g for rest); −inf when W τ = f has no solution at all (rank-deficient W with f
+//! outside its range), NaN when the QP fails.
+double static_tension_slack(const model::RobotModel& model, const Matrix6X& wrench_matrix,
+                            const Vector6& wrench);
 
-}  // namespace cdpr::sim
+}  // namespace cdpr::analysis

@@ -1,4 +1,4 @@
-#include "cdpr/sim/preflight.hpp"
+#include "cdpr/analysis/preflight.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,13 +6,14 @@
 #include <limits>
 #include <string>
 
+#include "cdpr/analysis/capacity_margin.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
-namespace cdpr::sim {
+namespace cdpr::analysis {
 
 std::string_view to_string(PreflightVerdict verdict) {
   switch (verdict) {
@@ -46,7 +47,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Messages round for people: 6 significant digits for times and poses, whole newtons.
+// Messages round for people: 6 significant digits for times and poses; forces in whole newtons
+// from 100 N up, below that 3 significant digits (a 0.3 N wrench error must not read "0 N").
 std::string short_number(double value) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", value);
@@ -55,7 +57,7 @@ std::string short_number(double value) {
 
 std::string newtons(double value) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f N", value);
+  std::snprintf(buf, sizeof buf, std::abs(value) >= 100.0 ? "%.0f N" : "%.3g N", value);
   return buf;
 }
 
@@ -67,15 +69,15 @@ std::string pose_text(const PoseVector& pose) {
 
 std::string cable_name(int index) { return "cables[" + std::to_string(index) + "]"; }
 
-//! The capacity-margin QP of one robot, built once. In units of T = max_i (τmax_i − τmin_i), with
+//! The tension-slack QP of one robot, built once. In units of T = max_i (τmax_i − τmin_i), with
 //! z = [τ/T; s/T]:
 //!   minimise ½(z_s − 1)² + ½δ‖z_τ‖²   s.t.  W z_τ = f/T,  z_τ − z_s ≥ τmin/T,  z_τ + z_s ≤ τmax/T.
 //! The pull towards z_s = 1 (above any feasible s, which is at most half the range) makes z_s
 //! the largest feasible slack; the tiny δ only makes H positive definite and moves the answer by
 //! at most δ·‖z_τ‖²/(2(1 − z_s*)) ≈ 1e-8 of T (well below a newton).
-class CapacityMargin {
+class TensionSlack {
  public:
-  explicit CapacityMargin(const model::RobotModel& model, const qp::Settings& settings = {})
+  explicit TensionSlack(const model::RobotModel& model, const qp::Settings& settings = {})
       : m_(model.num_cables()),
         scale_N_((model.tension_max() - model.tension_min()).maxCoeff()),
         solver_(m_ + 1, 2 * m_, 6, settings) {
@@ -128,12 +130,12 @@ void validate(const PreflightSettings& s) {
 
 }  // namespace
 
-double static_capacity_margin(const model::RobotModel& model, const Matrix6X& wrench_matrix,
-                              const Vector6& wrench) {
+double static_tension_slack(const model::RobotModel& model, const Matrix6X& wrench_matrix,
+                            const Vector6& wrench) {
   if (wrench_matrix.cols() != model.num_cables())
-    throw ArgumentError("static_capacity_margin: W must be 6 x num_cables");
-  CapacityMargin capacity(model);
-  return capacity.solve(wrench_matrix, wrench);
+    throw ArgumentError("static_tension_slack: W must be 6 x num_cables");
+  TensionSlack slack(model);
+  return slack.solve(wrench_matrix, wrench);
 }
 
 std::string PreflightReport::summary() const {
@@ -142,17 +144,20 @@ std::string PreflightReport::summary() const {
       return "refused at t = " + short_number(failure_time) +
              " s, pose [x y z roll pitch yaw] = " + pose_text(failure_pose) + ": " + failure_reason;
     case PreflightVerdict::thin_margin:
-      return "thin static tension margin: " + newtons(capacity_margin) + " (threshold " +
-             newtons(thin_margin_threshold) + ") at t = " + short_number(capacity_margin_time) +
-             " s, pose " + pose_text(capacity_margin_pose) +
-             "; the min-norm tensions come within " + newtons(min_norm_headroom) +
-             " of tension.max (" + cable_name(min_norm_headroom_cable) +
-             ", t = " + short_number(min_norm_headroom_time) + " s)";
+      return "thin static tension margin: tension slack " + newtons(tension_slack) +
+             " (threshold " + newtons(thin_margin_threshold) +
+             ") at t = " + short_number(tension_slack_time) + " s, pose " +
+             pose_text(tension_slack_pose) + "; capacity margin " + newtons(capacity_margin) +
+             " (t = " + short_number(capacity_margin_time) + " s); headroom to tension.max " +
+             newtons(min_norm_headroom) + " (min-norm tensions, " +
+             cable_name(min_norm_headroom_cable) + ", t = " + short_number(min_norm_headroom_time) +
+             " s)";
     case PreflightVerdict::ok:
       break;
   }
-  return "ok: static tension margin " + newtons(capacity_margin) + " (threshold " +
-         newtons(thin_margin_threshold) + ") over " + std::to_string(samples) + " poses";
+  return "ok: tension slack " + newtons(tension_slack) + " (threshold " +
+         newtons(thin_margin_threshold) + "), capacity margin " + newtons(capacity_margin) +
+         " over " + std::to_string(samples) + " poses";
 }
 
 PreflightReport preflight(const model::RobotModel& model, const trajectory::Trajectory& reference,
@@ -167,6 +172,7 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
   PreflightReport report;
   report.thin_margin_threshold =
       settings.thin_margin_fraction * (model.tension_max() - model.tension_min()).minCoeff();
+  report.tension_slack = kInf;
   report.capacity_margin = kInf;
   report.min_norm_headroom = kInf;
   report.min_cable_length = kInf;
@@ -180,7 +186,8 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
                         : duration / static_cast<double>(steps);
 
   tension::TensionDistributor distributor(model, tension);
-  CapacityMargin capacity(model, tension.qp);
+  TensionSlack slack(model, tension.qp);
+  CapacityMarginData capacity(model);
   model::CableState cables = model::make_cable_state(model);
   model::DynamicsTerms dynamics;
   VectorX tensions(m);
@@ -260,20 +267,29 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
       report.min_norm_headroom_cable = static_cast<int>(cable);
     }
     // The distributor found exact tensions, so s* ≥ 0 up to rounding; a solver failure of the
-    // margin QP (NaN) only loses the margin at this sample, never the feasibility verdict.
-    const double margin = capacity.solve(cables.wrench_matrix, holding_wrench);
-    if (!std::isnan(margin) && std::max(margin, 0.0) < report.capacity_margin) {
-      report.capacity_margin = std::max(margin, 0.0);
+    // slack QP (NaN) only loses the slack at this sample, never the feasibility verdict.
+    const double slack_N = slack.solve(cables.wrench_matrix, holding_wrench);
+    if (!std::isnan(slack_N) && std::max(slack_N, 0.0) < report.tension_slack) {
+      report.tension_slack = std::max(slack_N, 0.0);
+      report.tension_slack_time = t;
+      report.tension_slack_pose = ref.pose;
+    }
+    const double margin = capacity_margin(model, cables.wrench_matrix, dynamics.gravity_wrench,
+                                          CapacityMarginSettings{}, capacity)
+                              .margin;
+    if (margin < report.capacity_margin) {
+      report.capacity_margin = margin;
       report.capacity_margin_time = t;
       report.capacity_margin_pose = ref.pose;
     }
   }
 
-  if (!std::isfinite(report.capacity_margin)) report.capacity_margin = 0.0;  // no margin known
-  report.verdict = report.capacity_margin < report.thin_margin_threshold
+  if (!std::isfinite(report.tension_slack)) report.tension_slack = 0.0;  // no slack known
+  if (!std::isfinite(report.capacity_margin)) report.capacity_margin = 0.0;
+  report.verdict = report.tension_slack < report.thin_margin_threshold
                        ? PreflightVerdict::thin_margin
                        : PreflightVerdict::ok;
   return report;
 }
 
-}  // namespace cdpr::sim
+}  // namespace cdpr::analysis

@@ -1,29 +1,32 @@
-// The pre-flight check: static feasibility, capacity margin and pose validity along a reference.
-// Independent truths: the unique tensions W⁻¹f of a 6-cable robot, bisection on shrunken tension
-// limits with the distributor, and direct checks of W τ = −g at the reported poses.
-#include "cdpr/sim/preflight.hpp"
+// The pre-flight check: static feasibility, tension slack, capacity margin and pose validity along
+// a reference. Independent truths: the unique tensions W⁻¹f of a 6-cable robot, bisection on
+// shrunken tension limits with the distributor, and direct checks of W τ = −g at the reported
+// poses.
+#include "cdpr/analysis/preflight.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
+#include "cdpr/analysis/capacity_margin.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "model/random_robot.hpp"
-#include "paper_setup.hpp"
 #include "support/matrix_compare.hpp"
+#include "support/standin.hpp"
 
-namespace cdpr::sim {
+namespace cdpr::analysis {
 namespace {
 
 model::RobotModel standin_with_com(const Vector3& com) {
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.com_platform = com;
   return model::RobotModel(d);
 }
@@ -47,14 +50,14 @@ bool holds_with_slack(const model::RobotDescription& description, const model::P
          tension::TensionCase::exact;
 }
 
-double margin_at(const model::RobotModel& robot, const model::PlatformPose& pose) {
+double slack_at(const model::RobotModel& robot, const model::PlatformPose& pose) {
   const model::CableState cables = model::cable_state(robot, pose);
   model::DynamicsTerms dynamics;
   model::compute_mass_and_gravity(robot, pose, dynamics);
-  return static_capacity_margin(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
+  return static_tension_slack(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
 }
 
-TEST(StaticCapacityMargin, SixCablesEqualsTheMarginOfTheUniqueTensions) {
+TEST(StaticTensionSlack, SixCablesEqualsTheMarginOfTheUniqueTensions) {
   // With m = 6 and W invertible the static tensions are unique, τ = W⁻¹(−g), so the capacity
   // margin is exactly min_i min(τ_i − τmin_i, τmax_i − τ_i), also when negative (infeasible).
   std::mt19937 rng(20240611);
@@ -72,7 +75,7 @@ TEST(StaticCapacityMargin, SixCablesEqualsTheMarginOfTheUniqueTensions) {
     const double expected =
         (tau - robot.tension_min()).cwiseMin(robot.tension_max() - tau).minCoeff();
     const double margin =
-        static_capacity_margin(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
+        static_tension_slack(robot, cables.wrench_matrix, -dynamics.gravity_wrench);
     EXPECT_NEAR(margin, expected, 1e-6 * std::max(1.0, std::abs(expected))) << "trial " << trial;
     ++checked;
     negative += expected < 0.0;
@@ -88,7 +91,7 @@ void expect_largest_slack(const model::RobotDescription& d, const model::Platfor
   EXPECT_FALSE(holds_with_slack(d, pose, margin + 1e-3 * std::max(1.0, margin))) << trial;
 }
 
-TEST(StaticCapacityMargin, RedundantRobotsAgreeWithBisectionOnShrunkenLimits) {
+TEST(StaticTensionSlack, RedundantRobotsAgreeWithBisectionOnShrunkenLimits) {
   std::mt19937 rng(7);
   int checked = 0;
   for (int trial = 0; trial < 3000 && checked < 6; ++trial) {
@@ -97,7 +100,7 @@ TEST(StaticCapacityMargin, RedundantRobotsAgreeWithBisectionOnShrunkenLimits) {
     const model::RobotModel robot(d);
     const model::PlatformPose pose{test::uniform_vector(rng, -1.5, 1.5) + Vector3(0, 0, 5),
                                    Matrix3::Identity()};
-    const double margin = margin_at(robot, pose);
+    const double margin = slack_at(robot, pose);
     const double half_range = 0.5 * (robot.tension_max() - robot.tension_min()).minCoeff();
     if (!(margin > 1.0) || margin > half_range - 1.0) continue;
     expect_largest_slack(d, pose, margin, trial);
@@ -106,12 +109,12 @@ TEST(StaticCapacityMargin, RedundantRobotsAgreeWithBisectionOnShrunkenLimits) {
   EXPECT_GE(checked, 6);
 }
 
-TEST(StaticCapacityMargin, StandInAtRandomPosesAgreesWithBisection) {
+TEST(StaticTensionSlack, StandInAtRandomPosesAgreesWithBisection) {
   // The 8-cable stand-in with random CoM offsets, masses and poses inside its frame.
   std::mt19937 rng(11);
   int checked = 0, infeasible = 0;
   for (int trial = 0; trial < 200 && checked < 30; ++trial) {
-    model::RobotDescription d = test::hephaestus_standin_description();
+    model::RobotDescription d = test::standin_description();
     d.com_platform = test::uniform_vector(rng, -1.0, 1.0);
     d.mass = test::uniform(rng, 200.0, 3000.0);
     const model::RobotModel robot(d);
@@ -119,7 +122,7 @@ TEST(StaticCapacityMargin, StandInAtRandomPosesAgreesWithBisection) {
         Vector3(test::uniform(rng, 1.0, 3.0), test::uniform(rng, -4.0, 4.0),
                 test::uniform(rng, 2.0, 10.0)),
         rotation_from_rpy(test::uniform_vector(rng, -0.3, 0.3))};
-    const double margin = margin_at(robot, pose);
+    const double margin = slack_at(robot, pose);
     if (margin < 0.0) {
       ++infeasible;  // then no distribution within the limits exists at all
       EXPECT_FALSE(holds_with_slack(d, pose, 0.0)) << trial;
@@ -140,12 +143,12 @@ TEST(Preflight, PaperScenarioIsOkWithAWideMargin) {
   // Every 10 ms plus both end points.
   EXPECT_EQ(report.samples, static_cast<int>(std::ceil(reference.duration() / 0.01)) + 1);
   EXPECT_NEAR(report.thin_margin_threshold, 0.05 * (14000.0 - 100.0), 1e-9);
-  EXPECT_GT(report.capacity_margin, 5000.0);
+  EXPECT_GT(report.tension_slack, 5000.0);
   // The reported minimum is a true capacity margin at the reported pose.
-  const model::PlatformPose at = model::PlatformPose::from_vector(report.capacity_margin_pose);
-  EXPECT_NEAR(margin_at(robot, at), report.capacity_margin, 1e-3);
-  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.capacity_margin - 1.0));
-  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.capacity_margin + 1.0));
+  const model::PlatformPose at = model::PlatformPose::from_vector(report.tension_slack_pose);
+  EXPECT_NEAR(slack_at(robot, at), report.tension_slack, 1e-3);
+  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.tension_slack - 1.0));
+  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.tension_slack + 1.0));
   EXPECT_NE(report.summary().find("ok"), std::string::npos);
 }
 
@@ -160,22 +163,97 @@ TEST(Preflight, PrintedComOffsetOfFiveMetresLeavesAThinMargin) {
   EXPECT_NEAR(report.min_norm_headroom, 270.0, 20.0);
   EXPECT_TRUE(report.min_norm_headroom_cable == 2 || report.min_norm_headroom_cable == 3)
       << "the upper cables on the +y tower carry the CoM moment";
-  EXPECT_GT(report.capacity_margin, 100.0);
-  EXPECT_LT(report.capacity_margin, report.min_norm_headroom);
-  EXPECT_LT(report.capacity_margin, report.thin_margin_threshold);
-  EXPECT_NEAR(report.capacity_margin_time, 0.0, 1e-12);
-  const model::PlatformPose at = model::PlatformPose::from_vector(report.capacity_margin_pose);
-  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.capacity_margin - 1.0));
-  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.capacity_margin + 1.0));
+  EXPECT_GT(report.tension_slack, 100.0);
+  EXPECT_LT(report.tension_slack, report.min_norm_headroom);
+  EXPECT_LT(report.tension_slack, report.thin_margin_threshold);
+  EXPECT_NEAR(report.tension_slack_time, 0.0, 1e-12);
+  const model::PlatformPose at = model::PlatformPose::from_vector(report.tension_slack_pose);
+  EXPECT_TRUE(holds_with_slack(robot.description(), at, report.tension_slack - 1.0));
+  EXPECT_FALSE(holds_with_slack(robot.description(), at, report.tension_slack + 1.0));
   const std::string line = report.summary();
   EXPECT_NE(line.find("thin static tension margin"), std::string::npos) << line;
   EXPECT_EQ(line.find('\n'), std::string::npos);
+  // The warning states the capacity margin and the headroom to τmax separately, each with its
+  // own number (rounded for people: whole newtons, or 3 digits below 100 N).
+  const auto number_after = [&line](const std::string& label) {
+    const std::size_t at = line.find(label);
+    return at == std::string::npos ? std::nan("") : std::stod(line.substr(at + label.size()));
+  };
+  const auto near = [](double printed, double value) {
+    return std::abs(printed - value) <= std::max(0.5, 5e-3 * std::abs(value));
+  };
+  EXPECT_TRUE(near(number_after("capacity margin "), report.capacity_margin)) << line;
+  EXPECT_TRUE(near(number_after("headroom to tension.max "), report.min_norm_headroom)) << line;
+  EXPECT_TRUE(near(number_after("tension slack "), report.tension_slack)) << line;
+}
+
+// The capacity margin the pre-flight reports is `cdpr workspace`'s: analysis::capacity_margin at
+// the reported pose, and no sample along the path has less.
+TEST(Preflight, ReportsTheWorkspaceCapacityMarginMinimum) {
+  const model::RobotModel robot = standin_with_com(Vector3(0.0, 5.0, 0.0));
+  const trajectory::LineTrajectory reference(test::paper_trajectory());
+  const PreflightReport report = preflight(robot, reference, {});
+  CapacityMarginData data(robot);
+  const double at_pose =
+      capacity_margin(robot, model::PlatformPose::from_vector(report.capacity_margin_pose), {},
+                      data)
+          .margin;
+  EXPECT_DOUBLE_EQ(report.capacity_margin, at_pose);
+  EXPECT_GT(report.capacity_margin, 0.0);
+  for (double t = 0.0; t <= reference.duration(); t += 0.37) {
+    const trajectory::TrajectorySample s = reference.sample(t);
+    EXPECT_GE(capacity_margin(robot, {s.pose.head<3>(), s.rotation}, {}, data).margin,
+              report.capacity_margin - 1e-9)
+        << "t = " << t;
+  }
+}
+
+// #10 item 9: a wrench error of a few tenths of a newton was printed as "0 N". Heavier and heavier
+// platforms at one pose until the best tensions miss the wrench by 0.2–0.4 N (bisection on the
+// mass), then the refusal must print that error with its digits.
+TEST(Preflight, SmallWrenchErrorsArePrintedWithTheirDigits) {
+  model::RobotDescription d = test::standin_description();
+  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  c.goal = c.start;
+  const trajectory::LineTrajectory reference(c);
+  const model::PlatformPose pose = model::PlatformPose::from_vector(c.start);
+  const auto error_for_mass = [&](double mass) {
+    d.mass = mass;
+    const model::RobotModel robot(d);
+    const model::CableState cables = model::cable_state(robot, pose);
+    model::DynamicsTerms dynamics;
+    model::compute_mass_and_gravity(robot, pose, dynamics);
+    tension::TensionDistributor distributor(robot);
+    VectorX tau;
+    distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tau);
+    return (cables.wrench_matrix * tau + dynamics.gravity_wrench).norm();
+  };
+  double lo = 1000.0, hi = 1e6;  // feasible / far beyond the limits
+  ASSERT_LT(error_for_mass(lo), 1e-6);
+  ASSERT_GT(error_for_mass(hi), 1.0);
+  double error = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    error = error_for_mass(mid);
+    if (error > 0.2 && error < 0.4) break;
+    (error <= 0.2 ? lo : hi) = mid;
+  }
+  ASSERT_GT(error, 0.2);
+  ASSERT_LT(error, 0.4);
+  const model::RobotModel robot(d);
+  const PreflightReport report = preflight(robot, reference, {});
+  ASSERT_EQ(report.failure, PreflightFailure::wrench_infeasible) << report.summary();
+  const std::string line = report.summary();
+  EXPECT_EQ(line.find("wrench error of 0 N"), std::string::npos) << line;
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "wrench error of %.3g N", error);
+  EXPECT_NE(line.find(expected), std::string::npos) << line;
 }
 
 // Zero gravity and τmin = 0: τ = 0 holds the platform anywhere, so only the geometric checks
 // can refuse a task.
 model::RobotDescription weightless_standin() {
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.gravity = 0.0;
   for (auto& c : d.cables) c.tension_min = 0.0;
   return d;
@@ -290,4 +368,4 @@ TEST(Preflight, InvalidSettingsThrow) {
 }
 
 }  // namespace
-}  // namespace cdpr::sim
+}  // namespace cdpr::analysis

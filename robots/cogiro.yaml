@@ -1,0 +1,20 @@
+# CoGiRo (LIRMM / Tecnalia), 8 cables, suspended-frame configuration, from CASPR's public model
+# (data/model_config/models/SCDM/spatial_manipulators/CoGiRo, cable set "original"): frame about
+# 15 x 11 x 5.4 m, platform 91.058 kg, tensions 100-5000 N. The platform reference point is CASPR's
+# joint frame; the inertia is about the CoM, with CASPR's products of inertia (Ixy, Ixz, Iyz).
+name: cogiro
+gravity: 9.81
+platform:
+  mass: 91.058
+  com: [-0.034, -0.013, 0.264]
+  inertia: [[36.598, -0.453, 3.012], [-0.453, 35.982, -1.539], [3.012, -1.539, 25.439]]
+tension: {min: 100.0, max: 5000.0}
+cables:
+  - {anchor: [-7.1775, -5.4361, 5.3911], attachment: [ 0.5032, -0.4928,  0.0   ]}
+  - {anchor: [-7.4594, -5.1504, 5.3999], attachment: [-0.5097,  0.3508,  0.9976]}
+  - {anchor: [-7.3911,  5.1940, 5.3976], attachment: [-0.5032, -0.2700,  0.0   ]}
+  - {anchor: [-7.1026,  5.4753, 5.4094], attachment: [ 0.4960,  0.3561,  0.9996]}
+  - {anchor: [ 7.2398,  5.3759, 5.4093], attachment: [-0.5032,  0.4928,  0.0   ]}
+  - {anchor: [ 7.5208,  5.0851, 5.4200], attachment: [ 0.4998, -0.3404,  0.9991]}
+  - {anchor: [ 7.4461, -5.2539, 5.3874], attachment: [ 0.5021,  0.2750, -0.0007]}
+  - {anchor: [ 7.1608, -5.5342, 5.3973], attachment: [-0.5045, -0.3463,  0.9976]}
