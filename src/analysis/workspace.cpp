@@ -105,18 +105,21 @@ WorkspaceResult analyse_workspace(const model::RobotModel& model, const Workspac
     for (std::thread& w : workers) w.join();
   }
 
+  // Extremes in grid order: the first pose wins a tie, whatever the threads.
+  const auto margin = [&result](long long i) {
+    return result.points[static_cast<std::size_t>(i)].capacity_margin;
+  };
   for (long long i = 0; i < n; ++i) {
     const WorkspacePoint& p = result.points[static_cast<std::size_t>(i)];
     result.feasible += p.feasible ? 1 : 0;
     if (!std::isfinite(p.capacity_margin)) continue;
-    if (result.smallest_margin < 0 ||
-        p.capacity_margin <
-            result.points[static_cast<std::size_t>(result.smallest_margin)].capacity_margin)
+    if (result.smallest_margin < 0 || p.capacity_margin < margin(result.smallest_margin))
       result.smallest_margin = i;
-    if (result.largest_margin < 0 ||
-        p.capacity_margin >
-            result.points[static_cast<std::size_t>(result.largest_margin)].capacity_margin)
+    if (result.largest_margin < 0 || p.capacity_margin > margin(result.largest_margin))
       result.largest_margin = i;
+    if (p.feasible && (result.smallest_feasible_margin < 0 ||
+                       p.capacity_margin < margin(result.smallest_feasible_margin)))
+      result.smallest_feasible_margin = i;
   }
   return result;
 }

@@ -89,6 +89,7 @@ std::string workspace_summary_json(const WorkspaceRun& run) {
   j["external_wrench_max"] = pose_json(run.settings.margin.external_wrench_max);
   j["smallest_margin"] = extreme_json(r, r.smallest_margin);
   j["largest_margin"] = extreme_json(r, r.largest_margin);
+  j["smallest_feasible_margin"] = extreme_json(r, r.smallest_feasible_margin);
   nlohmann::ordered_json anchors = nlohmann::ordered_json::array();
   for (int i = 0; i < run.robot->num_cables(); ++i) {
     const Vector3 a = run.robot->anchors_world().col(i);

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <random>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/core/rotation.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
@@ -23,12 +26,43 @@ struct Counts {
   int feasible = 0, infeasible = 0;
 };
 
+// A random robot that surrounds its workspace, so that random poses are feasible and infeasible:
+// 6 cables as a suspended hexapod (drawing points on a hexagon 10 m up, attachments paired on the
+// platform), 8 or more with drawing points near the corners of a 10 m cube and the rest on its
+// faces; random attachments, mass and tension limits.
+model::RobotDescription surrounding_robot(std::mt19937& rng, int cables) {
+  model::RobotDescription d = test::random_robot_description(rng, cables);
+  d.mass = test::uniform(rng, 10.0, 300.0);
+  d.com_platform =
+      test::uniform_vector(rng, -0.1, 0.1) - Vector3(0.0, 0.0, cables == 6 ? 0.3 : 0.0);
+  for (int i = 0; i < cables; ++i) {
+    model::CableDescription& c = d.cables[static_cast<std::size_t>(i)];
+    c.tension_max = c.tension_min + test::uniform(rng, 2000.0, 10000.0);
+    if (cables == 6) {
+      const double angle = std::numbers::pi / 3.0 * i + test::uniform(rng, -0.2, 0.2);
+      const double platform_angle =
+          std::numbers::pi / 3.0 * ((i + 1) / 2 * 2) + 0.3 * (i % 2 ? 1 : -1);
+      c.anchor_world = Vector3(5.0 * std::cos(angle), 5.0 * std::sin(angle), 10.0);
+      c.attachment_platform =
+          Vector3(0.5 * std::cos(platform_angle), 0.5 * std::sin(platform_angle), 0.2);
+    } else if (i < 8) {  // corner i of the cube to a corner of the platform box, plus noise
+      const Vector3 corner(i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? 1.0 : -1.0);
+      c.anchor_world = Vector3(5.0 * corner.x(), 5.0 * corner.y(), 5.0 + 5.0 * corner.z()) +
+                       test::uniform_vector(rng, -0.5, 0.5);
+      // Crossed, as the stand-in: a top drawing point holds a bottom corner.
+      c.attachment_platform =
+          0.4 * Vector3(corner.x(), corner.y(), -corner.z()) + test::uniform_vector(rng, -0.1, 0.1);
+    }
+  }
+  return d;
+}
+
 // One random robot of `cables` cables, `poses` random poses: margin vs enumeration (1e-6
 // relative), sign vs the LP at every corner of the required set.
 Counts check_random_robot(unsigned seed, int cables, int poses, const Vector6& w_min,
                           const Vector6& w_max, double moment_length) {
   std::mt19937 rng(seed);
-  const model::RobotModel robot(test::random_robot_description(rng, cables));
+  const model::RobotModel robot(surrounding_robot(rng, cables));
   CapacityMarginData data(robot);
   CapacityMarginSettings settings;
   settings.external_wrench_min = w_min;
@@ -36,8 +70,10 @@ Counts check_random_robot(unsigned seed, int cables, int poses, const Vector6& w
   settings.moment_length = moment_length;
   Counts counts;
   for (int k = 0; k < poses; ++k) {
-    const model::PlatformPose pose{test::uniform_vector(rng, -2.0, 2.0) + Vector3(0, 0, 5),
-                                   test::random_rotation(rng)};
+    const Vector3 axis = test::uniform_vector(rng, -1.0, 1.0).normalized();
+    const double spread = cables == 6 ? 1.5 : 2.5, tilt = cables == 6 ? 0.3 : 0.5;  // m, rad
+    const model::PlatformPose pose{test::uniform_vector(rng, -spread, spread) + Vector3(0, 0, 5),
+                                   rotation_from_vector(axis * test::uniform(rng, 0.0, tilt))};
     const CapacityMarginResult result = capacity_margin(robot, pose, settings, data);
     model::DynamicsTerms dynamics;
     model::compute_mass_and_gravity(robot, pose, dynamics);
@@ -46,7 +82,7 @@ Counts check_random_robot(unsigned seed, int cables, int poses, const Vector6& w
         test::enumerated_capacity_margin(W, robot.tension_min(), robot.tension_max(),
                                          dynamics.gravity_wrench, w_min, w_max, moment_length);
     SCOPED_TRACE("seed " + std::to_string(seed) + ", pose " + std::to_string(k));
-    ASSERT_NEAR(result.margin, expected, 1e-6 * std::max(1.0, std::abs(expected)));
+    EXPECT_NEAR(result.margin, expected, 1e-6 * std::max(1.0, std::abs(expected)));
     EXPECT_EQ(result.feasible, result.margin >= 0.0);
 
     // Feasible for the whole box of external wrenches ⇔ feasible at each of its 64 corners.
@@ -79,17 +115,26 @@ TEST_P(CapacityMarginRandom, GravityAloneMatchesEnumerationAndLp) {
   // The sweep must see both answers, or the LP comparison proves nothing.
   EXPECT_GT(total.feasible, 0);
   EXPECT_GT(total.infeasible, 0);
+  std::printf("[ counts   ] %d feasible, %d infeasible\n", total.feasible, total.infeasible);
 }
 
 TEST_P(CapacityMarginRandom, ExternalWrenchBoxAndMomentLengthMatchEnumerationAndLp) {
   const int cables = GetParam();
   Vector6 w_max;
   w_max << 55.0, 55.0, 550.0, 20.0, 10.0, 5.0;  // the paper's gust, and some moment
+  if (cables == 6) w_max *= 0.1;                // a suspended hexapod resists far less
   const Vector6 w_min = -0.5 * w_max;
   const int poses = cables == 12 ? 3 : 8;
-  for (unsigned seed = 1; seed <= 4; ++seed)
-    (void)check_random_robot(7000 + 100 * static_cast<unsigned>(cables) + seed, cables, poses,
-                             w_min, w_max, 0.4);
+  Counts total;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Counts c = check_random_robot(7000 + 100 * static_cast<unsigned>(cables) + seed, cables,
+                                        poses, w_min, w_max, 0.4);
+    total.feasible += c.feasible;
+    total.infeasible += c.infeasible;
+  }
+  EXPECT_GT(total.feasible, 0);
+  EXPECT_GT(total.infeasible, 0);
+  std::printf("[ counts   ] %d feasible, %d infeasible\n", total.feasible, total.infeasible);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cables, CapacityMarginRandom, ::testing::Values(6, 8, 12));
@@ -102,7 +147,7 @@ TEST(CapacityMargin, StandinCentreIsFeasibleLikeTheDistributor) {
   const CapacityMarginResult r = capacity_margin(robot, pose, {}, data);
   EXPECT_TRUE(r.feasible);
   EXPECT_GT(r.margin, 100.0);
-  EXPECT_EQ(r.facets, 56);  // C(8, 5), none degenerate at this pose
+  EXPECT_EQ(r.facets, test::rank_five_column_sets(data.cables.wrench_matrix));
   tension::TensionDistributor distributor(robot);
   VectorX tau;
   model::DynamicsTerms dynamics;

@@ -73,6 +73,21 @@ inline bool is_wrench_feasible(const Matrix6X& W, const VectorX& tension_min,
   return -T(rows, cols) <= tolerance * scale;
 }
 
+//! Sets of 5 columns of W of rank 5 by SVD (σ5 > 1e-9 σ1): the non-degenerate facet pairs.
+inline int rank_five_column_sets(const Matrix6X& W) {
+  const int m = static_cast<int>(W.cols());
+  int count = 0;
+  for (int mask = 0; mask < (1 << m); ++mask) {
+    if (__builtin_popcount(static_cast<unsigned>(mask)) != 5) continue;
+    Eigen::Matrix<double, 6, 5> A;
+    for (int j = 0, k = 0; j < m; ++j)
+      if (mask >> j & 1) A.col(k++) = W.col(j);
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 6, 5>> svd(A);
+    count += svd.singularValues()[4] > 1e-9 * svd.singularValues()[0];
+  }
+  return count;
+}
+
 //! The capacity margin by brute-force facet enumeration (see the file comment). The required
 //! set is {−g − w : w_min ≤ w ≤ w_max}; moments divided by `moment_length`.
 inline double enumerated_capacity_margin(const Matrix6X& W, const VectorX& tension_min,

@@ -176,8 +176,8 @@ TEST(Preflight, PrintedComOffsetOfFiveMetresLeavesAThinMargin) {
   // The warning states the capacity margin and the headroom to τmax separately, each with its
   // own number (rounded for people: whole newtons, or 3 digits below 100 N).
   const auto number_after = [&line](const std::string& label) {
-    const std::size_t at = line.find(label);
-    return at == std::string::npos ? std::nan("") : std::stod(line.substr(at + label.size()));
+    const std::size_t found = line.find(label);
+    return found == std::string::npos ? std::nan("") : std::stod(line.substr(found + label.size()));
   };
   const auto near = [](double printed, double value) {
     return std::abs(printed - value) <= std::max(0.5, 5e-3 * std::abs(value));

@@ -56,11 +56,12 @@ struct WorkspacePoint {
 
 struct WorkspaceResult {
   WorkspaceGrid grid;
-  std::vector<WorkspacePoint> points;  //!< one per grid pose, in grid order
-  long long feasible = 0;              //!< count
-  long long smallest_margin = -1;      //!< index of the smallest finite margin, −1 if none
-  long long largest_margin = -1;       //!< index of the largest margin, −1 if none
-  int threads = 1;                     //!< threads used
+  std::vector<WorkspacePoint> points;       //!< one per grid pose, in grid order
+  long long feasible = 0;                   //!< count
+  long long smallest_margin = -1;           //!< index of the smallest finite margin, −1 if none
+  long long largest_margin = -1;            //!< index of the largest margin, −1 if none
+  long long smallest_feasible_margin = -1;  //!< the thinnest feasible pose, −1 if none
+  int threads = 1;                          //!< threads used
 };
 
 //! Analyses every pose of the grid. Throws cdpr::ArgumentError on invalid settings or grid.

@@ -1,0 +1,121 @@
+// Workspace grids: pose order, thread-count independence, and every pose's answer against the
+// tension distributor that `cdpr inspect` uses (feasible ⇔ its exact case; the same tensions).
+#include "cdpr/analysis/workspace.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/model/dynamics.hpp"
+#include "cdpr/model/kinematics.hpp"
+#include "support/standin.hpp"
+
+namespace cdpr::analysis {
+namespace {
+
+WorkspaceGrid standin_grid(double step) {
+  WorkspaceGrid grid;
+  grid.axes = {GridAxis{-1.0, 5.0, step}, GridAxis{-8.0, 8.0, step}, GridAxis{-1.0, 14.0, step},
+               GridAxis{0.05, 0.05, 1.0}, GridAxis{0.0, 0.0, 1.0},   GridAxis{-0.1, -0.1, 1.0}};
+  return grid;
+}
+
+TEST(WorkspaceGrid, CountsAndOrdersPosesXFastest) {
+  const GridAxis tenths{0.0, 1.0, 0.1};
+  EXPECT_EQ(tenths.count(), 11);  // 1.0 / 0.1 is 9.999…: the end point still counts
+  EXPECT_EQ((GridAxis{2.0, 2.0, 0.0}).count(), 1);
+  WorkspaceGrid grid;
+  grid.axes = {GridAxis{0.0, 2.0, 1.0}, GridAxis{0.0, 1.0, 1.0}, GridAxis{5.0, 5.0, 1.0},
+               GridAxis{0.0, 0.0, 1.0}, GridAxis{0.0, 0.0, 1.0}, GridAxis{-0.5, 0.5, 0.5}};
+  EXPECT_EQ(grid.size(), 3 * 2 * 3);
+  EXPECT_DOUBLE_EQ(grid.pose(1)[0], 1.0);
+  EXPECT_DOUBLE_EQ(grid.pose(3)[1], 1.0);
+  EXPECT_DOUBLE_EQ(grid.pose(3)[0], 0.0);
+  EXPECT_DOUBLE_EQ(grid.pose(6)[5], 0.0);
+  EXPECT_DOUBLE_EQ(grid.pose(17)[5], 0.5);
+  EXPECT_DOUBLE_EQ(grid.pose(17)[2], 5.0);
+}
+
+TEST(WorkspaceGrid, InvalidGridsThrow) {
+  WorkspaceGrid grid = standin_grid(1.0);
+  grid.axes[1] = {1.0, 0.0, 1.0};
+  EXPECT_THROW(validate(grid, 1000000), ArgumentError);
+  grid = standin_grid(0.0);
+  EXPECT_THROW(validate(grid, 1000000), ArgumentError);
+  grid = standin_grid(1e-4);
+  EXPECT_THROW(validate(grid, 1000000), ArgumentError);
+  grid = standin_grid(1.0);
+  grid.axes[0].max = std::nan("");
+  EXPECT_THROW(validate(grid, 1000000), ArgumentError);
+  EXPECT_NO_THROW(validate(standin_grid(1.0), 1000000));
+}
+
+TEST(Workspace, SameBitsWhateverTheThreadCount) {
+  const model::RobotModel robot(test::standin_description());
+  const WorkspaceGrid grid = standin_grid(0.75);
+  WorkspaceSettings settings;
+  settings.threads = 1;
+  const WorkspaceResult one = analyse_workspace(robot, grid, settings);
+  for (int threads : {2, 3, 7}) {
+    settings.threads = threads;
+    const WorkspaceResult many = analyse_workspace(robot, grid, settings);
+    EXPECT_EQ(many.threads, threads);
+    ASSERT_EQ(many.points.size(), one.points.size());
+    const auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+    for (std::size_t i = 0; i < one.points.size(); ++i) {
+      const WorkspacePoint &a = one.points[i], &b = many.points[i];
+      ASSERT_TRUE(a.feasible == b.feasible && same_bits(a.capacity_margin, b.capacity_margin) &&
+                  same_bits(a.min_static_tension, b.min_static_tension) &&
+                  same_bits(a.max_static_tension, b.max_static_tension))
+          << threads << " threads, pose " << i;
+    }
+    EXPECT_EQ(many.feasible, one.feasible);
+    EXPECT_EQ(many.smallest_margin, one.smallest_margin);
+    EXPECT_EQ(many.largest_margin, one.largest_margin);
+  }
+}
+
+TEST(Workspace, FeasibleAndStaticTensionsAreTheDistributorsAtEveryPose) {
+  const model::RobotModel robot(test::standin_description());
+  const WorkspaceGrid grid = standin_grid(1.0);
+  const WorkspaceResult result = analyse_workspace(robot, grid, {});
+  tension::TensionDistributor distributor(robot);
+  model::CableState cables = model::make_cable_state(robot);
+  model::DynamicsTerms dynamics;
+  VectorX tau;
+  long long feasible = 0, compared = 0;
+  for (long long i = 0; i < grid.size(); ++i) {
+    const WorkspacePoint& p = result.points[static_cast<std::size_t>(i)];
+    const model::PlatformPose pose = model::PlatformPose::from_vector(grid.pose(i));
+    model::compute_cable_state(robot, pose, cables);
+    model::compute_mass_and_gravity(robot, pose, dynamics);
+    const bool exact =
+        distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tau).kind ==
+        tension::TensionCase::exact;
+    feasible += p.feasible;
+    EXPECT_DOUBLE_EQ(p.min_static_tension, tau.minCoeff());
+    EXPECT_DOUBLE_EQ(p.max_static_tension, tau.maxCoeff());
+    if (std::abs(p.capacity_margin) < 1e-6 * 14000.0) continue;  // on the boundary
+    ++compared;
+    EXPECT_EQ(p.feasible, exact) << "pose " << i << ", margin " << p.capacity_margin;
+  }
+  EXPECT_EQ(result.feasible, feasible);
+  EXPECT_GT(feasible, 50);
+  EXPECT_LT(feasible, grid.size() - 50);
+  EXPECT_GT(compared, grid.size() - 5);
+  const auto margin = [&](long long i) {
+    return result.points[static_cast<std::size_t>(i)].capacity_margin;
+  };
+  for (long long i = 0; i < grid.size(); ++i) {
+    EXPECT_GE(margin(i), margin(result.smallest_margin));
+    EXPECT_LE(margin(i), margin(result.largest_margin));
+    if (result.points[static_cast<std::size_t>(i)].feasible) {
+      EXPECT_GE(margin(i), margin(result.smallest_feasible_margin));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cdpr::analysis
