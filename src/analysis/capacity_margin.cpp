@@ -13,40 +13,82 @@ namespace {
 
 constexpr int kSetSize = 5;  // n − 1 columns span a hyperplane of the 6-D wrench space
 
-//! Unit normal of the hyperplane spanned by five 6-vectors (the rows of `rows`), by Gaussian
-//! elimination with complete pivoting; false when a pivot is at most `tolerance` (rank < 5).
-bool hyperplane_normal(double rows[kSetSize][6], double tolerance, Vector6& normal) {
-  int col[6] = {0, 1, 2, 3, 4, 5};  // column permutation
-  for (int k = 0; k < kSetSize; ++k) {
-    int pivot_row = k, pivot_col = k;
-    double best = -1.0;
-    for (int r = k; r < kSetSize; ++r)
-      for (int c = k; c < 6; ++c)
-        if (const double v = std::abs(rows[r][col[c]]); v > best) {
-          best = v;
-          pivot_row = r;
-          pivot_col = c;
-        }
-    if (!(best > tolerance)) return false;
-    if (pivot_row != k)
-      for (int c = 0; c < 6; ++c) std::swap(rows[k][c], rows[pivot_row][c]);
-    std::swap(col[k], col[pivot_col]);
-    const double pivot = rows[k][col[k]];
-    for (int r = k + 1; r < kSetSize; ++r) {
-      const double factor = rows[r][col[k]] / pivot;
-      for (int c = k + 1; c < 6; ++c) rows[r][col[c]] -= factor * rows[k][col[c]];
+//! Orthonormal basis (columns) of the null space of the columns chosen so far: 6 × (6 − k).
+using NullBasis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+
+//! Depth-first visit of the 5-column sets in lexicographic order (see the header).
+class FacetSearch {
+ public:
+  FacetSearch(CapacityMarginData& data, double tolerance, const Vector6& required_center,
+              const Vector6& required_half, CapacityMarginResult& result)
+      : data_(data),
+        m_(static_cast<int>(data.scaled.cols())),
+        tolerance_(tolerance),
+        center_(required_center),
+        half_(required_half),
+        result_(result) {}
+
+  void run() { visit(0, 0, NullBasis::Identity(6, 6)); }
+
+ private:
+  void visit(int depth, int first, const NullBasis& basis) {
+    if (depth == kSetSize - 1) return last_column(first, basis);
+    const auto d = basis.cols();
+    for (int i = first; i <= m_ - (kSetSize - depth); ++i) {
+      // v: column i in the basis; |v| its distance from the span of the chosen columns.
+      SmallVector v = basis.transpose() * data_.scaled.col(i);
+      const double distance = v.norm();
+      if (!(distance > tolerance_)) continue;  // dependent: every set with these is degenerate
+      // Householder reflection H = I − β u uᵀ, u = v + sign(v₀)|v| e₀: H's first column is along
+      // v, the others are orthonormal and orthogonal to it, so basis·H[:, 1:] spans what is left.
+      v[0] += v[0] >= 0.0 ? distance : -distance;
+      const double beta = 2.0 / v.squaredNorm();
+      const NullBasis next =
+          basis.rightCols(d - 1) - beta * (basis * v) * v.tail(d - 1).transpose();
+      chosen_[static_cast<std::size_t>(depth)] = i;
+      visit(depth + 1, i + 1, next);
     }
   }
-  // Back substitution with the free coordinate set to 1.
-  normal[col[5]] = 1.0;
-  for (int k = kSetSize - 1; k >= 0; --k) {
-    double sum = 0.0;
-    for (int c = k + 1; c < 6; ++c) sum += rows[k][col[c]] * normal[col[c]];
-    normal[col[k]] = -sum / rows[k][col[k]];
+
+  //! Four columns chosen; the null space is span(n1, n2). The fifth column j has the normal
+  //! e ∝ (n2·w_j) n1 − (n1·w_j) n2, so every projection e·w_k comes from n1ᵀW and n2ᵀW.
+  void last_column(int first, const NullBasis& basis) {
+    const Vector6 n1 = basis.col(0), n2 = basis.col(1);
+    VectorX& p1 = data_.first_projection;
+    VectorX& p2 = data_.second_projection;
+    p1.noalias() = data_.scaled.transpose() * n1;
+    p2.noalias() = data_.scaled.transpose() * n2;
+    const double mid1 = data_.tension_mid.dot(p1), mid2 = data_.tension_mid.dot(p2);
+    const double center1 = n1.dot(center_), center2 = n2.dot(center_);
+    for (int j = first; j < m_; ++j) {
+      const double a = p1[j], b = p2[j];
+      const double distance = std::hypot(a, b);  // of column j from the span of the four
+      if (!(distance > tolerance_)) continue;
+      ++result_.facets;
+      const double inverse = 1.0 / distance;
+      // Along e = (b n1 − a n2)/|…|: Σ τmid_k l_k − e·c and Σ τhalf_k |l_k| − Σ r_k |e_k|.
+      const double offset = ((b * mid1 - a * mid2) - (b * center1 - a * center2)) * inverse;
+      const Vector6 normal = (b * n1 - a * n2) * inverse;
+      const double half_width =
+          (data_.tension_half.array() * (b * p1 - a * p2).array().abs()).sum() * inverse -
+          half_.dot(normal.cwiseAbs());
+      const double margin = half_width - std::abs(offset);
+      if (margin < result_.margin) {
+        result_.margin = margin;
+        std::copy(chosen_.begin(), chosen_.end() - 1, result_.nearest_facet.begin());
+        result_.nearest_facet[kSetSize - 1] = j;
+      }
+    }
   }
-  normal /= normal.norm();
-  return true;
-}
+
+  CapacityMarginData& data_;
+  int m_;
+  double tolerance_;
+  Vector6 center_, half_;
+  CapacityMarginResult& result_;
+  std::array<int, kSetSize> chosen_{};
+};
 
 }  // namespace
 
@@ -63,33 +105,22 @@ void validate(const CapacityMarginSettings& s) {
 
 CapacityMarginData::CapacityMarginData(const model::RobotModel& model)
     : cables(model::make_cable_state(model)),
-      scaled_(6, model.num_cables()),
-      tension_mid_(0.5 * (model.tension_max() + model.tension_min())),
-      tension_half_(0.5 * (model.tension_max() - model.tension_min())),
-      projections_(model.num_cables()) {
-  // All 5-subsets of {0, …, m−1} in lexicographic order.
-  const int m = model.num_cables();
-  int set[kSetSize] = {0, 1, 2, 3, 4};
-  while (true) {
-    column_sets_.insert(column_sets_.end(), set, set + kSetSize);
-    int i = kSetSize - 1;
-    while (i >= 0 && set[i] == m - kSetSize + i) --i;
-    if (i < 0) break;
-    ++set[i];
-    for (int j = i + 1; j < kSetSize; ++j) set[j] = set[j - 1] + 1;
-  }
-}
+      scaled(6, model.num_cables()),
+      tension_mid(0.5 * (model.tension_max() + model.tension_min())),
+      tension_half(0.5 * (model.tension_max() - model.tension_min())),
+      first_projection(model.num_cables()),
+      second_projection(model.num_cables()) {}
 
 CapacityMarginResult capacity_margin(const model::RobotModel& model, const Matrix6X& wrench_matrix,
                                      const Vector6& gravity_wrench,
                                      const CapacityMarginSettings& settings,
                                      CapacityMarginData& data) {
   const int m = model.num_cables();
-  if (wrench_matrix.cols() != m || data.scaled_.cols() != m)
+  if (wrench_matrix.cols() != m || data.scaled.cols() != m)
     throw ArgumentError("capacity_margin: W and the data must be sized for the model's cables");
   const double inverse_length = 1.0 / settings.moment_length;
-  data.scaled_.topRows<3>() = wrench_matrix.topRows<3>();
-  data.scaled_.bottomRows<3>() = wrench_matrix.bottomRows<3>() * inverse_length;
+  data.scaled.topRows<3>() = wrench_matrix.topRows<3>();
+  data.scaled.bottomRows<3>() = wrench_matrix.bottomRows<3>() * inverse_length;
 
   // The required set F = −g − [w_min, w_max]: its centre and half-widths, scaled.
   Vector6 required_center =
@@ -98,28 +129,10 @@ CapacityMarginResult capacity_margin(const model::RobotModel& model, const Matri
   required_center.tail<3>() *= inverse_length;
   required_half.tail<3>() *= inverse_length;
 
-  const double tolerance = settings.degeneracy_tolerance * data.scaled_.cwiseAbs().maxCoeff();
   CapacityMarginResult result;
   result.margin = std::numeric_limits<double>::infinity();
-  Vector6 normal;
-  double rows[kSetSize][6];
-  const int sets = data.num_column_sets();
-  for (int k = 0; k < sets; ++k) {
-    const int* set = data.column_set(k);
-    for (int r = 0; r < kSetSize; ++r)
-      for (int c = 0; c < 6; ++c) rows[r][c] = data.scaled_(c, set[r]);
-    if (!hyperplane_normal(rows, tolerance, normal)) continue;
-    ++result.facets;
-    data.projections_.noalias() = data.scaled_.transpose() * normal;
-    const double offset = data.tension_mid_.dot(data.projections_) - normal.dot(required_center);
-    const double half_width =
-        data.tension_half_.dot(data.projections_.cwiseAbs()) - required_half.dot(normal.cwiseAbs());
-    const double distance = half_width - std::abs(offset);
-    if (distance < result.margin) {
-      result.margin = distance;
-      result.nearest_facet = k;
-    }
-  }
+  const double tolerance = settings.degeneracy_tolerance * data.scaled.cwiseAbs().maxCoeff();
+  FacetSearch(data, tolerance, required_center, required_half, result).run();
   if (result.facets == 0) result.margin = -std::numeric_limits<double>::infinity();
   result.feasible = result.margin >= 0.0;
   return result;

@@ -18,10 +18,18 @@
 //!                                           b = Σ τhalf_j |l_j| − Σ_k |e_k| f_halfwidth_k,
 //!
 //! ≥ 0 exactly when every f ∈ F is in Z (the pose is wrench-feasible for F), and then the
-//! Euclidean distance from F to the boundary of Z. Degenerate column sets (rank < 5, detected by
-//! the pivots of a fully pivoted elimination) define no hyperplane and are skipped; when no set
-//! is of rank 5 (W of rank ≤ 4) the margin is −∞.
-#include <vector>
+//! Euclidean distance from F to the boundary of Z.
+//!
+//! Shared work: the sets are visited depth first in lexicographic order, carrying an orthonormal
+//! basis of the null space of the columns chosen so far (6 − k vectors after k columns; one
+//! Householder reflection per added column). Sets that share their first k columns share that
+//! basis; for the 5th column only two dot products remain (the basis is then 2-D), so a set costs
+//! O(m) and C(m, 4) small updates are shared among the C(m, 5) sets.
+//! Degenerate sets: a column whose distance from the span of the columns before it in the set is
+//! at most `degeneracy_tolerance` × max |W_ij| makes the set (and every set that contains those
+//! columns) rank-deficient; it spans no hyperplane and is skipped. When no set is of rank 5 (W of
+//! rank ≤ 4) the margin is −∞.
+#include <array>
 
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/model/pose.hpp"
@@ -35,8 +43,8 @@ struct CapacityMarginSettings {
   //! point) the platform must resist at rest; both zero: gravity alone.
   Vector6 external_wrench_min = Vector6::Zero();
   Vector6 external_wrench_max = Vector6::Zero();
-  //! A column set whose elimination pivot falls below this fraction of the largest |W_ij| is
-  //! degenerate (rank < 5).
+  //! A column closer than this fraction of the largest |W_ij| to the span of the columns before
+  //! it in a set makes the set degenerate (rank < 5).
   double degeneracy_tolerance = 1e-10;
 };
 
@@ -44,34 +52,23 @@ struct CapacityMarginSettings {
 void validate(const CapacityMarginSettings& settings);
 
 struct CapacityMarginResult {
-  double margin = 0.0;     //!< N (scaled wrench space); −∞ when W has rank ≤ 4
-  bool feasible = false;   //!< margin ≥ 0
-  int facets = 0;          //!< non-degenerate column sets (each a pair of facets ±e)
-  int nearest_facet = -1;  //!< index of the column set of the nearest facet, −1 if none
+  double margin = 0.0;    //!< N (scaled wrench space); −∞ when W has rank ≤ 4
+  bool feasible = false;  //!< margin ≥ 0
+  int facets = 0;         //!< non-degenerate column sets (each a pair of facets ±e)
+  std::array<int, 5> nearest_facet{-1, -1, -1, -1, -1};  //!< its 5 cables (0-based), −1: none
 };
 
-//! Preallocated workspace of capacity_margin() for one robot (Pinocchio's model/data split):
-//! the column sets, the scaled wrench matrix and the cable state. Allocates in construction only.
-class CapacityMarginData {
- public:
+//! Preallocated workspace of capacity_margin() for one robot (Pinocchio's model/data split: plain
+//! buffers, sized once). Allocates in construction only.
+struct CapacityMarginData {
   explicit CapacityMarginData(const model::RobotModel& model);
 
-  int num_column_sets() const noexcept { return static_cast<int>(column_sets_.size() / 5); }
-  //! The 5 cable indices of column set k (ascending).
-  const int* column_set(int k) const noexcept {
-    return &column_sets_[static_cast<std::size_t>(5 * k)];
-  }
-
   model::CableState cables;  //!< of the last pose given to capacity_margin(model, pose, …)
-
- private:
-  friend CapacityMarginResult capacity_margin(const model::RobotModel&, const Matrix6X&,
-                                              const Vector6&, const CapacityMarginSettings&,
-                                              CapacityMarginData&);
-  std::vector<int> column_sets_;        //!< C(m, 5) sets of 5 indices, lexicographic
-  Matrix6X scaled_;                     //!< W with its moment rows divided by L
-  VectorX tension_mid_, tension_half_;  //!< (τmax ± τmin)/2, N
-  VectorX projections_;                 //!< l_j = e · w_j of the current normal
+  Matrix6X scaled;           //!< W with its moment rows divided by L
+  VectorX tension_mid, tension_half;  //!< (τmax ± τmin)/2, N
+  //! Per depth of the search (4 columns chosen): the two null-space vectors projected on every
+  //! column, n1ᵀ W and n2ᵀ W.
+  VectorX first_projection, second_projection;
 };
 
 //! The margin for a wrench matrix W (6×m, unscaled) and a gravity wrench g (as
