@@ -34,13 +34,19 @@ def load(directory):
     try:
         with open(summary_path, encoding="utf-8") as handle:
             summary = json.load(handle)
-        table = np.genfromtxt(csv_path, delimiter=",", names=True)
+        with open(csv_path, encoding="utf-8") as handle:
+            header = handle.readline().strip().split(",")
+            data = np.loadtxt(handle, delimiter=",", ndmin=2)
+        table = {name: data[:, k] for k, name in enumerate(header)}
     except (OSError, ValueError) as error:
         raise WorkspaceInputError(f"{directory}: cannot read the workspace results ({error})") from error
     counts = [int(summary["grid"][name]["count"]) for name in AXES]
-    table = np.atleast_1d(table)
-    if table.size != int(np.prod(counts)):
-        raise WorkspaceInputError(f"{csv_path}: {table.size} rows, expected {int(np.prod(counts))}")
+    missing = [name for name in AXES + ["capacity_margin"] if name not in table]
+    if missing:
+        raise WorkspaceInputError(f"{csv_path}: no column {missing[0]}")
+    rows = table["capacity_margin"].size
+    if rows != int(np.prod(counts)):
+        raise WorkspaceInputError(f"{csv_path}: {rows} rows, expected {int(np.prod(counts))}")
     shape = tuple(reversed(counts))  # x runs fastest in the file
     margin = table["capacity_margin"].reshape(shape).transpose()
     values = [table[name].reshape(shape).transpose() for name in AXES]

@@ -192,10 +192,11 @@ TEST(CliWorkspace, ContractFilesAndFeasibleAgreesWithInspect) {
   EXPECT_DOUBLE_EQ(summary["volume"].get<double>(), static_cast<double>(feasible) * 8.0);
   EXPECT_TRUE(fs::exists(d / "report.md"));
 
-  // Every 9th pose (feasible and infeasible ones) through `cdpr inspect`.
-  int checked_feasible = 0, checked_infeasible = 0;
-  for (std::size_t i = 1; i < rows.size(); i += 9) {
+  // Every 5th feasible and every 40th infeasible pose through `cdpr inspect`.
+  int checked_feasible = 0, checked_infeasible = 0, seen_feasible = 0, seen_infeasible = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& r = rows[i];
+    if (r[6] == "1" ? seen_feasible++ % 5 != 0 : seen_infeasible++ % 40 != 0) continue;
     const Output in = run("inspect '" + cdpr::test::example_robot() + "' --pose " + r[0] + " " +
                           r[1] + " " + r[2] + " " + r[3] + " " + r[4] + " " + r[5]);
     if (in.status == 2) continue;  // a cable of zero length there: not a pose inspect can show
