@@ -31,6 +31,23 @@ model::RobotModel standin_with_com(const Vector3& com) {
   return model::RobotModel(d);
 }
 
+// The distributor's static tensions at a pose: their case and ‖W τ + g‖ (N).
+struct StaticSolution {
+  tension::TensionCase kind;
+  double wrench_error_N;
+};
+
+StaticSolution static_solution(const model::RobotModel& robot, const model::PlatformPose& pose) {
+  const model::CableState cables = model::cable_state(robot, pose);
+  model::DynamicsTerms dynamics;
+  model::compute_mass_and_gravity(robot, pose, dynamics);
+  tension::TensionDistributor distributor(robot);
+  VectorX tau;
+  const tension::TensionCase kind =
+      distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tau).kind;
+  return {kind, (cables.wrench_matrix * tau + dynamics.gravity_wrench).norm()};
+}
+
 // Is there a static tension distribution with every τ_i in [τmin_i + s, τmax_i − s] at this pose?
 // Answered by the distributor on a robot with shrunken limits (a different QP than the margin's).
 bool holds_with_slack(const model::RobotDescription& description, const model::PlatformPose& pose,
@@ -40,14 +57,7 @@ bool holds_with_slack(const model::RobotDescription& description, const model::P
     c.tension_min += slack_N;
     c.tension_max -= slack_N;
   }
-  const model::RobotModel robot(shrunk);
-  const model::CableState cables = model::cable_state(robot, pose);
-  model::DynamicsTerms dynamics;
-  model::compute_mass_and_gravity(robot, pose, dynamics);
-  tension::TensionDistributor distributor(robot);
-  VectorX tensions;
-  return distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tensions).kind ==
-         tension::TensionCase::exact;
+  return static_solution(model::RobotModel(shrunk), pose).kind == tension::TensionCase::exact;
 }
 
 double slack_at(const model::RobotModel& robot, const model::PlatformPose& pose) {
@@ -219,14 +229,7 @@ TEST(Preflight, SmallWrenchErrorsArePrintedWithTheirDigits) {
   const model::PlatformPose pose = model::PlatformPose::from_vector(c.start);
   const auto error_for_mass = [&](double mass) {
     d.mass = mass;
-    const model::RobotModel robot(d);
-    const model::CableState cables = model::cable_state(robot, pose);
-    model::DynamicsTerms dynamics;
-    model::compute_mass_and_gravity(robot, pose, dynamics);
-    tension::TensionDistributor distributor(robot);
-    VectorX tau;
-    distributor.solve(cables.wrench_matrix, -dynamics.gravity_wrench, tau);
-    return (cables.wrench_matrix * tau + dynamics.gravity_wrench).norm();
+    return static_solution(model::RobotModel(d), pose).wrench_error_N;
   };
   double lo = 1000.0, hi = 1e6;  // feasible / far beyond the limits
   ASSERT_LT(error_for_mass(lo), 1e-6);
