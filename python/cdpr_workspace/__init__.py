@@ -106,6 +106,9 @@ def figure_slices(margin, axes, counts, summary, directory):
             anchors = np.asarray(summary.get("anchors", []), dtype=float).reshape(-1, 3)
             if anchors.size:
                 panel.plot(anchors[:, 0], anchors[:, 1], "k^", markersize=7, label="anchors (x, y)")
+                pad = 0.05 * max(float(np.ptp(anchors[:, 0])), float(np.ptp(anchors[:, 1])), 1.0)
+                panel.set_xlim(min(axes[a][0], anchors[:, 0].min()) - pad, max(axes[a][-1], anchors[:, 0].max()) + pad)
+                panel.set_ylim(min(axes[b][0], anchors[:, 1].min()) - pad, max(axes[b][-1], anchors[:, 1].max()) + pad)
         title = f"{AXES[level_axis]} = {axes[level_axis][level]:.3g} {UNITS[AXES[level_axis]]}" if level_axis is not None else ""
         panel.set_title(title)
         panel.set_xlabel(_label(a))
