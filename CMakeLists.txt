@@ -29,6 +29,7 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyxml2 REQUIRED)  # CASPR model import (io layer, private)
 
 # Where the study scripts live, so that `cdpr compare` finds them from the build tree and when
 # installed. The installed location wins when it exists.
@@ -73,7 +74,7 @@ cdpr_add_layer(model DEPS core)
 cdpr_add_layer(tension DEPS model qp)
 cdpr_add_layer(control DEPS tension trajectory)
 cdpr_add_layer(sim DEPS control)
-cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
+cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 target_compile_definitions(cdpr_io PRIVATE
   CDPR_PYTHON_SOURCE_DIR="${CDPR_PYTHON_SOURCE_DIR}"
   CDPR_PYTHON_INSTALL_DIR="${CDPR_PYTHON_INSTALL_DIR}")

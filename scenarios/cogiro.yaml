@@ -1,5 +1,5 @@
 # CoGiRo (robots/cogiro.yaml, 91 kg): a 2.5 m diagonal move in the middle of its workspace and a
-# 20 N, 5 N*m gust during the hold. The paper's gains are for a 1000 kg platform; these are
+# 20 N, 5 N*m gust at the end of the move. The paper's gains are for a 1000 kg platform; these are
 # scaled to CoGiRo's mass and tuned so that every controller completes with small errors
 # (measured: max e_trans 7.0 mm PID+, 2.4 mm SMC, 0.15 mm MPC; all within 402..854 N).
 robot: ../robots/cogiro.yaml

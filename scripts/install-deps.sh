@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libtinyxml2-dev                # `cdpr import caspr` reads CASPR XML models
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev            # independent QP solver, for the cross-check tests only
   clang libclang-rt-14-dev       # libFuzzer target of the YAML loaders

@@ -61,3 +61,12 @@ add_test(NAME cdpr_study_python
 set_tests_properties(cdpr_study_python PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CDPR_PYTHON_SOURCE_DIR};MPLBACKEND=Agg"
   LABELS "python;slow" TIMEOUT 900)
+
+# CASPR import against an independent reading of the XML (Python xml.etree + numpy).
+if(CDPR_BUILD_APPS)
+  add_test(NAME cdpr_caspr_crosscheck
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/caspr_crosscheck.py
+                   $<TARGET_FILE:cdpr_cli> ${CMAKE_CURRENT_SOURCE_DIR}/io/data/caspr
+                   ${CMAKE_CURRENT_BINARY_DIR}/caspr_crosscheck)
+  set_tests_properties(cdpr_caspr_crosscheck PROPERTIES LABELS "io;python" TIMEOUT 120)
+endif()

@@ -37,6 +37,12 @@ struct CompareArgs {
 };
 int run_compare(const CompareArgs& args);
 
+struct ImportCasprArgs {
+  std::string bodies, cables, out;
+  std::string cable_set;  // empty: the cables file's default_cable_set
+};
+int run_import_caspr(const ImportCasprArgs& args);
+
 }  // namespace cdpr::cli
 
 namespace cdpr::io {

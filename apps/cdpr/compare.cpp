@@ -44,15 +44,15 @@ int draw_figures_and_report(const std::string& dir) {
 }
 
 void print_summary(const std::vector<io::RunOutput>& runs) {
-  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller", "max e [mm]",
-               "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]", "rms dtau", "energy [J]",
-               "step [us]");
+  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller",
+               "max e [mm]", "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]",
+               "rms dtau", "energy [J]", "step [us]");
   for (const io::RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
     std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f %12.0f %12.0f %10.1f %10.1f%s\n",
                  r.controller.c_str(), 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
-                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate, m.max_rms_tension_rate,
-                 m.energy, m.control_time_us.median,
+                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate,
+                 m.max_rms_tension_rate, m.energy, m.control_time_us.median,
                  r.result.status == sim::SimulationStatus::completed ? "" : "  (stopped early)");
   }
 }
@@ -61,7 +61,8 @@ void print_summary(const std::vector<io::RunOutput>& runs) {
 
 int run_compare(const CompareArgs& args) {
   const io::Scenario scenario = io::load_scenario(args.scenario);
-  std::vector<std::string> names = args.controllers.empty() ? scenario.controller_names() : args.controllers;
+  std::vector<std::string> names =
+      args.controllers.empty() ? scenario.controller_names() : args.controllers;
   if (names.empty())
     throw InputError("controllers", "none", "at least one of pid_plus, smc, mpc", scenario.path);
   // Refuse unknown or unconfigured names before anything runs.
@@ -77,7 +78,8 @@ int run_compare(const CompareArgs& args) {
   std::vector<io::RunOutput> runs;
   bool all_complete = true;
   for (const std::string& name : names) {
-    if (!args.quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
+    if (!args.quiet)
+      std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
     io::RunOptions options;
     if (!args.quiet) options.on_progress = print_progress;
     runs.push_back(io::run_scenario(scenario, name, options));
@@ -88,9 +90,8 @@ int run_compare(const CompareArgs& args) {
                    runs.back().result.stop_time, runs.back().result.message.c_str());
     }
   }
-  const trajectory::LineTrajectory reference(scenario.trajectory);
   io::write_file_atomic((fs::path(args.out) / "scenario.json").string(),
-                        io::scenario_json(scenario, reference.duration()));
+                        io::scenario_json(scenario, scenario.make_reference()->duration()));
   io::write_file_atomic((fs::path(args.out) / "metrics.csv").string(), io::metrics_csv(runs));
   print_summary(runs);
 

@@ -10,8 +10,8 @@
 void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
   if (p.wall_seconds < 2.0) return;  // short runs would only add noise
   std::fprintf(stderr, "[cdpr] %.*s: %3.0f %% (t = %.2f of %.2f s, %.1f s wall)\n",
-               static_cast<int>(p.controller.size()), p.controller.data(), 100.0 * p.fraction, p.time,
-               p.duration, p.wall_seconds);
+               static_cast<int>(p.controller.size()), p.controller.data(), 100.0 * p.fraction,
+               p.time, p.duration, p.wall_seconds);
 }
 
 int main(int argc, char** argv) {
@@ -20,12 +20,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   InspectArgs inspect;
-  auto* cmd_inspect = app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
+  auto* cmd_inspect =
+      app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
   cmd_inspect->add_option("robot", inspect.robot, "robot file (YAML)")->required();
-  cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")->required()->expected(6);
+  cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")
+      ->required()
+      ->expected(6);
 
   SimulateArgs simulate;
-  auto* cmd_sim = app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
+  auto* cmd_sim =
+      app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
   cmd_sim->add_option("scenario", simulate.scenario, "scenario file (YAML)")->required();
   cmd_sim->add_option("--controller", simulate.controller, "pid_plus | smc | mpc")->required();
   cmd_sim->add_option("--out", simulate.out, "output folder")->required();
@@ -36,14 +40,28 @@ int main(int argc, char** argv) {
   cmd_sim->add_flag("--force", simulate.force, "run even if the pre-flight check refuses the task");
 
   CompareArgs compare;
-  auto* cmd_cmp = app.add_subcommand("compare", "Run every controller of a scenario; write the study");
+  auto* cmd_cmp =
+      app.add_subcommand("compare", "Run every controller of a scenario; write the study");
   cmd_cmp->add_option("scenario", compare.scenario, "scenario file (YAML)")->required();
   cmd_cmp->add_option("--out", compare.out, "output folder")->required();
-  cmd_cmp->add_option("--controllers", compare.controllers, "subset to run (default: all configured)");
+  cmd_cmp->add_option("--controllers", compare.controllers,
+                      "subset to run (default: all configured)");
   cmd_cmp->add_flag("--quiet", compare.quiet, "no progress on stderr");
   cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
   bool no_figures = false;
   cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
+
+  ImportCasprArgs import_caspr;
+  auto* cmd_import =
+      app.add_subcommand("import", "Make a cdpr robot file from another tool's model");
+  cmd_import->require_subcommand(1);
+  auto* cmd_caspr = cmd_import->add_subcommand(
+      "caspr", "From a CASPR model (one rigid body): BODIES.xml CABLES.xml");
+  cmd_caspr->add_option("bodies", import_caspr.bodies, "CASPR bodies file (XML)")->required();
+  cmd_caspr->add_option("cables", import_caspr.cables, "CASPR cables file (XML)")->required();
+  cmd_caspr->add_option("--out", import_caspr.out, "robot file to write (YAML)")->required();
+  cmd_caspr->add_option("--cable-set", import_caspr.cable_set,
+                        "cable set id (default: the file's default_cable_set)");
 
   try {
     app.parse(argc, argv);
@@ -61,6 +79,7 @@ int main(int argc, char** argv) {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
     if (*cmd_cmp) return run_compare(compare);
+    if (*cmd_caspr) return run_import_caspr(import_caspr);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

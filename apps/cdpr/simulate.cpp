@@ -14,8 +14,8 @@ namespace cdpr::cli {
 
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force) {
-  const trajectory::LineTrajectory reference(scenario.trajectory);
-  const sim::PreflightReport report = sim::preflight(*scenario.robot, reference, scenario.tension);
+  const sim::PreflightReport report =
+      sim::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
   const std::string line = report.summary();
   switch (report.verdict) {
     case sim::PreflightVerdict::ok:

@@ -72,8 +72,17 @@ def _scenario_section(study):
     tr = s.trajectory
     if tr:
         start, goal = tr.get("start"), tr.get("goal")
-        text = "- **Trajectory:** a straight line, time-optimal under the bounds, rest to rest"
-        if isinstance(start, list) and isinstance(goal, list) and len(start) >= 3 and len(goal) >= 3:
+        waypoints, csv = tr.get("waypoints"), tr.get("csv")
+        if isinstance(waypoints, list):
+            text = (
+                f"- **Trajectory:** rest-to-rest legs through {len(waypoints)} waypoints, each time-optimal "
+                "under the bounds"
+            )
+        elif csv is not None:
+            text = f"- **Trajectory:** recorded, from `{csv}` (clamped cubic spline through its timed poses)"
+        else:
+            text = "- **Trajectory:** a straight line, time-optimal under the bounds, rest to rest"
+        if waypoints is None and csv is None and isinstance(start, list) and isinstance(goal, list) and len(start) >= 3 and len(goal) >= 3:
             try:
                 distance = math.dist([float(v) for v in start[:3]], [float(v) for v in goal[:3]])
                 text += (

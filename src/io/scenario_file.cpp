@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "cdpr/io/robot_file.hpp"
+#include "scenario_trajectory.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -19,8 +20,6 @@ using namespace detail;
 constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
 // The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
 constexpr long long kMaxMpcVariables = 2000;
-// The record and timeseries.csv hold every control sample (about 1 kB each with the CSV text).
-constexpr double kMaxControlSamples = 1e6;
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -66,69 +65,6 @@ std::string resolve_robot_path(const YAML::Node& node, const std::string& scenar
   const std::filesystem::path resolved =
       robot.is_absolute() ? robot : std::filesystem::path(base_dir) / robot;
   return resolved.lexically_normal().string();
-}
-
-// The trajectory must be one LineTrajectory accepts, with a finite duration that the run can
-// record: a config it refuses (huge distances overflow the profile) is the file's error.
-void check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryConfig& config,
-                      double control_period, const std::string& file) {
-  double duration = 0.0;
-  try {
-    duration = trajectory::LineTrajectory(config).duration();
-  } catch (const ArgumentError& error) {
-    fail(node, "trajectory", std::string("a trajectory it cannot plan (") + error.what() + ")",
-         "finite poses and limits giving a finite motion", file);
-  }
-  if (!std::isfinite(duration))
-    fail(node, "trajectory", "a motion of non-finite duration",
-         "limits giving a finite motion time", file);
-  const double samples = duration / control_period;
-  if (!(samples <= kMaxControlSamples))
-    fail(node, "control_period",
-         format_number(control_period) + " s for a " + format_number(duration) + " s run (" +
-             format_number(std::floor(samples)) + " samples)",
-         "at most " + format_number(kMaxControlSamples) +
-             " control samples (trajectory duration / control_period)",
-         file);
-}
-
-trajectory::LineTrajectoryConfig read_trajectory(const YAML::Node& node, const std::string& file) {
-  const std::string path = "trajectory";
-  check_keys(node,
-             {"start", "goal", "max_velocity", "max_acceleration", "max_jerk", "hold",
-              "max_angular_velocity", "max_angular_acceleration", "max_angular_jerk"},
-             path, file);
-  trajectory::LineTrajectoryConfig c;
-  const std::string pose_text = "a list of 6 finite numbers [x y z roll pitch yaw] (m, rad)";
-  c.start = read_vector6(require(node, "start", path, file, pose_text), "trajectory.start", file);
-  c.goal = read_vector6(require(node, "goal", path, file, pose_text), "trajectory.goal", file);
-  c.limits.max_velocity = read_positive(node, "max_velocity", path, file, "m/s");
-  c.limits.max_acceleration = read_positive(node, "max_acceleration", path, file, "m/s^2");
-  c.limits.max_jerk = read_positive(node, "max_jerk", path, file, "m/s^3");
-  if (const YAML::Node hold = optional(node, "hold"); hold.IsDefined())
-    c.hold = read_number_at_least(hold, "trajectory.hold", file, 0.0, false, "s");
-
-  // The limits of a pure rotation: all three or none (then the linear limits' numbers apply).
-  const YAML::Node w = optional(node, "max_angular_velocity");
-  const YAML::Node dw = optional(node, "max_angular_acceleration");
-  const YAML::Node ddw = optional(node, "max_angular_jerk");
-  const int given = static_cast<int>(w.IsDefined()) + static_cast<int>(dw.IsDefined()) +
-                    static_cast<int>(ddw.IsDefined());
-  if (given > 0 && given < 3) {
-    const char* missing = !w.IsDefined()    ? "max_angular_velocity"
-                          : !dw.IsDefined() ? "max_angular_acceleration"
-                                            : "max_angular_jerk";
-    fail(node, child_path(path, missing), "nothing",
-         "all three angular limits or none (they go together)", file);
-  }
-  if (given == 3) {
-    c.rotation_limits.max_velocity =
-        read_positive(node, "max_angular_velocity", path, file, "rad/s");
-    c.rotation_limits.max_acceleration =
-        read_positive(node, "max_angular_acceleration", path, file, "rad/s^2");
-    c.rotation_limits.max_jerk = read_positive(node, "max_angular_jerk", path, file, "rad/s^3");
-  }
-  return c;
 }
 
 std::vector<sim::Disturbance> read_disturbances(const YAML::Node& node, const std::string& file) {
@@ -245,10 +181,15 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   sc.simulation.control_period =
       read_number_at_least(period, "control_period", file, 0.0, true, "s");
 
-  const YAML::Node trajectory_node =
-      require(root, "trajectory", "", file, "a map with start, goal, max_velocity, ...");
-  sc.trajectory = read_trajectory(trajectory_node, file);
-  check_trajectory(trajectory_node, sc.trajectory, sc.simulation.control_period, file);
+  const YAML::Node trajectory_node = require(root, "trajectory", "", file,
+                                             "a map with start and goal (or waypoints, or csv), "
+                                             "max_velocity, ...");
+  ScenarioTrajectory trajectory =
+      read_scenario_trajectory(trajectory_node, file, base_dir, sc.simulation.control_period);
+  sc.trajectory = trajectory.line;
+  sc.waypoints = std::move(trajectory.waypoints);
+  sc.trajectory_csv = std::move(trajectory.csv_path);
+  sc.reference = std::move(trajectory.reference);
   if (const YAML::Node d = optional(root, "disturbances"); d.IsDefined())
     sc.simulation.disturbances = read_disturbances(d, file);
 
@@ -285,6 +226,11 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
 }
 
 }  // namespace
+
+std::shared_ptr<const trajectory::Trajectory> Scenario::make_reference() const {
+  if (reference) return reference;
+  return std::make_shared<const trajectory::LineTrajectory>(trajectory);
+}
 
 std::vector<std::string> Scenario::controller_names() const {
   std::vector<std::string> names;

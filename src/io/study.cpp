@@ -40,7 +40,7 @@ class ObservedMpc final : public control::Controller {
 RunOutput run_scenario(const Scenario& scenario, const std::string& controller_name,
                        const RunOptions& options) {
   std::unique_ptr<control::Controller> controller = make_controller(scenario, controller_name);
-  const trajectory::LineTrajectory reference(scenario.trajectory);
+  const std::shared_ptr<const trajectory::Trajectory> reference = scenario.make_reference();
   sim::SimulationConfig config = scenario.simulation;
   config.on_progress = options.on_progress;
   RunOutput out;
@@ -48,9 +48,9 @@ RunOutput run_scenario(const Scenario& scenario, const std::string& controller_n
   auto* mpc = dynamic_cast<control::MpcController*>(controller.get());
   if (options.on_mpc_qp && mpc != nullptr) {
     ObservedMpc observed(*mpc, options.on_mpc_qp);
-    out.result = sim::simulate(*scenario.robot, reference, observed, config);
+    out.result = sim::simulate(*scenario.robot, *reference, observed, config);
   } else {
-    out.result = sim::simulate(*scenario.robot, reference, *controller, config);
+    out.result = sim::simulate(*scenario.robot, *reference, *controller, config);
   }
   out.metrics = sim::compute_metrics(out.result.record, config.control_period);
   return out;
@@ -119,6 +119,11 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                      {"max_jerk", t.limits.max_jerk},
                      {"hold", t.hold},
                      {"duration", trajectory_duration}};
+  if (!s.waypoints.empty()) {
+    j["trajectory"]["waypoints"] = nlohmann::ordered_json::array();
+    for (const PoseVector& w : s.waypoints) j["trajectory"]["waypoints"].push_back(to_list(w));
+  }
+  if (!s.trajectory_csv.empty()) j["trajectory"]["csv"] = s.trajectory_csv;
   nlohmann::ordered_json c = nlohmann::ordered_json::object();
   if (s.pid_plus)
     c["pid_plus"] = {{"kp", to_list(s.pid_plus->kp)},

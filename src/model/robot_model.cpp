@@ -10,9 +10,9 @@
 namespace cdpr::model {
 namespace {
 
-// Two drawing (or attachment) points closer than this are one point: a typo in the file, and a
-// robot whose wrench matrix has two equal columns.
-constexpr double kDistinctPointTolerance_m = 1e-9;
+// Shared drawing points (several cables leaving one pulley, NIST RoboCrane) and shared
+// attachment points (CAROCA) are legal, so points are not compared: only a zero-length cable at
+// a pose is invalid, and that is a property of the pose (sim::preflight, model::kinematics).
 // Inertia symmetry is checked relative to its largest entry (files carry rounded decimals).
 constexpr double kInertiaSymmetryRelTol = 1e-9;
 
@@ -79,19 +79,6 @@ void validate(const RobotDescription& d) {
     if (!std::isfinite(c.tension_max) || !(c.tension_max > c.tension_min))
       throw InputError(cable_field(i, "tension.max"), format_number(c.tension_max),
                        "a finite number > tension.min = " + format_number(c.tension_min) + " (N)");
-    for (std::size_t j = 0; j < i; ++j) {
-      const CableDescription& other = d.cables[j];
-      if ((c.anchor_world - other.anchor_world).norm() <= kDistinctPointTolerance_m)
-        throw InputError(cable_field(i, "anchor"),
-                         format_vector(c.anchor_world) + ", the same as cables[" +
-                             std::to_string(j) + "].anchor",
-                         "distinct drawing points");
-      if ((c.attachment_platform - other.attachment_platform).norm() <= kDistinctPointTolerance_m)
-        throw InputError(cable_field(i, "attachment"),
-                         format_vector(c.attachment_platform) + ", the same as cables[" +
-                             std::to_string(j) + "].attachment",
-                         "distinct attachment points");
-    }
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/model/dynamics.hpp"
@@ -196,8 +197,20 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
     return report;
   };
 
-  for (long long k = 0; k <= steps; ++k) {
-    const double t = k == steps ? duration : std::min(duration, static_cast<double>(k) * dt);
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(steps) + 1);
+  for (long long k = 0; k <= steps; ++k)
+    times.push_back(k == steps ? duration : std::min(duration, static_cast<double>(k) * dt));
+  // Waypoints and recorded samples are checked exactly, not only the grid around them.
+  const std::vector<double> knots = reference.knot_times();
+  if (!knots.empty()) {
+    for (const double t : knots)
+      if (t >= 0.0 && t <= duration) times.push_back(t);
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+  }
+
+  for (const double t : times) {
     const trajectory::TrajectorySample ref = reference.sample(t);
     ++report.samples;
     if (!ref.pose.allFinite() || !ref.rotation.allFinite())

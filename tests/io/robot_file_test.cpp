@@ -93,11 +93,6 @@ std::vector<BadCase> bad_cases() {
       {"five cables", kValid.substr(0, kValid.find("  - {anchor: [4, -7, 0]")), "cables", 9},
       {"cables a map", kValid.substr(0, kValid.find("cables:")) + "cables: {a: 1}\n", "cables", 8},
       {"cables a scalar", kValid.substr(0, kValid.find("cables:")) + "cables: 8\n", "cables", 8},
-      {"duplicate anchor", replaced(kValid, "anchor: [0, -7, 0]", "anchor: [4, -7, 13]"),
-       "cables[4].anchor", 13},
-      {"duplicate attachment",
-       replaced(kValid, "attachment: [0.5, 1, 0.5]", "attachment: [0.5, -1, -0.5]"),
-       "cables[7].attachment", 16},
       {"missing attachment", replaced(kValid, cable3, "  - {anchor: [4, 7, 13]}\n"),
        "cables[3].attachment", 12},
       {"cable a list", replaced(kValid, cable3, "  - [4, 7, 13]\n"), "cables[3]", 12},
@@ -262,14 +257,16 @@ TEST(RobotFile, MessageShowsTheValueAndTheExpectation) {
     EXPECT_EQ(std::string(e.what()),
               "r.yaml:5: platform.masss: got an unknown key; expected one of mass, com, inertia");
   }
-  try {
-    parse_robot_description(replaced(kValid, "anchor: [0, -7, 0]", "anchor: [4, -7, 13]"),
-                            "r.yaml");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the same as cables[1].anchor"), std::string::npos)
-        << e.what();
-  }
+}
+
+// NIST RoboCrane's cables leave their drawing points in pairs: a file with shared drawing and
+// attachment points loads (it was refused as "expected distinct drawing points").
+TEST(RobotFile, SharedDrawingAndAttachmentPointsLoad) {
+  const std::string text = replaced(replaced(kValid, "anchor: [0, -7, 0]", "anchor: [4, -7, 13]"),
+                                    "attachment: [0.5, 1, 0.5]", "attachment: [0.5, -1, -0.5]");
+  const model::RobotDescription d = parse_robot_description(text, "shared.yaml");
+  EXPECT_EQ(d.cables[4].anchor_world, d.cables[1].anchor_world);
+  EXPECT_EQ(d.cables[7].attachment_platform, d.cables[1].attachment_platform);
 }
 
 }  // namespace

@@ -95,18 +95,22 @@ TEST(RobotModel, RejectsBadTensionLimits) {
                   "cables[5].tension.min");
 }
 
-TEST(RobotModel, RejectsNonFinitePointsAndDuplicates) {
+TEST(RobotModel, RejectsNonFinitePoints) {
   expect_rejected([](RobotDescription& d) { d.cables[2].anchor_world.x() = kInf; },
                   "cables[2].anchor");
   expect_rejected([](RobotDescription& d) { d.cables[7].attachment_platform.z() = kNaN; },
                   "cables[7].attachment");
-  expect_rejected([](RobotDescription& d) { d.cables[4].anchor_world = d.cables[1].anchor_world; },
-                  "cables[4].anchor", "same as cables[1].anchor");
-  expect_rejected(
-      [](RobotDescription& d) {
-        d.cables[6].attachment_platform = d.cables[0].attachment_platform;
-      },
-      "cables[6].attachment", "same as cables[0].attachment");
+}
+
+// Several cables leaving one drawing point (NIST RoboCrane: pairs of cables share a pulley) or
+// ending at one attachment point (CAROCA's second cable set) are real robots, not typos.
+TEST(RobotModel, AcceptsSharedDrawingAndAttachmentPoints) {
+  RobotDescription d = valid_description();
+  d.cables[4].anchor_world = d.cables[1].anchor_world;
+  d.cables[6].attachment_platform = d.cables[0].attachment_platform;
+  const RobotModel model(d);
+  EXPECT_EQ(model.anchors_world().col(4), model.anchors_world().col(1));
+  EXPECT_EQ(model.attachments_platform().col(6), model.attachments_platform().col(0));
 }
 
 }  // namespace

@@ -19,12 +19,21 @@ struct Scenario {
   std::string path;        //!< the scenario file
   std::string robot_path;  //!< resolved relative to the scenario file
   std::shared_ptr<const model::RobotModel> robot;
+  //! The bounds and hold of the trajectory block; start and goal are its first and last pose.
   trajectory::LineTrajectoryConfig trajectory;
+  std::vector<PoseVector> waypoints;  //!< trajectory.waypoints, when given
+  std::string trajectory_csv;         //!< trajectory.csv resolved, when given
+  //! The reference the runs follow: a LineTrajectory (start/goal), WaypointTrajectory or
+  //! SampledTrajectory (csv). Null in a Scenario built by hand: make_reference() then plans the
+  //! line of `trajectory`.
+  std::shared_ptr<const trajectory::Trajectory> reference;
   sim::SimulationConfig simulation;  //!< control_period, disturbances (+ defaults for the rest)
   tension::TensionSettings tension;
   std::optional<control::PidPlusGains> pid_plus;
   std::optional<control::SlidingModeGains> smc;
   std::optional<control::MpcSettings> mpc;
+
+  std::shared_ptr<const trajectory::Trajectory> make_reference() const;
 
   //! Names of the controllers the scenario configures, in the order pid_plus, smc, mpc.
   std::vector<std::string> controller_names() const;

@@ -11,18 +11,19 @@ namespace cdpr::model {
 
 //! One cable: drawing point A_i (world frame) and attachment point B_i (platform frame).
 struct CableDescription {
-  Vector3 anchor_world = Vector3::Zero();         //!< A_i, m, world frame
-  Vector3 attachment_platform = Vector3::Zero();  //!< B_i, m, platform frame (from the reference point)
-  double tension_min = 0.0;                       //!< N
-  double tension_max = 0.0;                       //!< N
+  Vector3 anchor_world = Vector3::Zero();  //!< A_i, m, world frame
+  Vector3 attachment_platform =
+      Vector3::Zero();       //!< B_i, m, platform frame (from the reference point)
+  double tension_min = 0.0;  //!< N
+  double tension_max = 0.0;  //!< N
 };
 
 //! Plain data, as read from a robot file; RobotModel validates it.
 struct RobotDescription {
   std::string name;
-  double gravity = 9.81;                              //!< m/s², along −z of the world frame
-  double mass = 0.0;                                  //!< kg
-  Vector3 com_platform = Vector3::Zero();             //!< m, reference point → CoM, platform frame
+  double gravity = 9.81;                   //!< m/s², along −z of the world frame
+  double mass = 0.0;                       //!< kg
+  Vector3 com_platform = Vector3::Zero();  //!< m, reference point → CoM, platform frame
   Matrix3 inertia_com_platform = Matrix3::Identity();  //!< kg·m², about the CoM, platform frame
   std::vector<CableDescription> cables;
 };
@@ -32,7 +33,7 @@ class RobotModel {
   //! Validates everything and throws cdpr::InputError naming the field (for example
   //! "platform.inertia" or "cables[3].anchor") with the value and what was expected: m ≥ 6
   //! cables, finite numbers, gravity ≥ 0, mass > 0, inertia symmetric positive definite,
-  //! 0 ≤ min < max tension, distinct anchors, distinct attachments.
+  //! 0 ≤ min < max tension. Cables may share drawing points or attachment points.
   explicit RobotModel(RobotDescription description);
 
   const RobotDescription& description() const noexcept { return description_; }
@@ -43,7 +44,7 @@ class RobotModel {
   const Vector3& com_platform() const noexcept { return description_.com_platform; }
   const Matrix3& inertia_com_platform() const noexcept { return description_.inertia_com_platform; }
 
-  const Matrix3X& anchors_world() const noexcept { return anchors_world_; }              //!< 3×m
+  const Matrix3X& anchors_world() const noexcept { return anchors_world_; }                //!< 3×m
   const Matrix3X& attachments_platform() const noexcept { return attachments_platform_; }  //!< 3×m
   const VectorX& tension_min() const noexcept { return tension_min_; }                     //!< m, N
   const VectorX& tension_max() const noexcept { return tension_max_; }                     //!< m, N

@@ -1,0 +1,31 @@
+#include <cstdio>
+#include <filesystem>
+
+#include "cdpr/io/caspr_import.hpp"
+#include "cdpr/io/results.hpp"
+#include "cdpr/io/robot_file.hpp"
+#include "cdpr/io/robot_file_writer.hpp"
+#include "commands.hpp"
+
+namespace cdpr::cli {
+
+int run_import_caspr(const ImportCasprArgs& args) {
+  const io::CasprModel model = io::load_caspr(args.bodies, args.cables, args.cable_set);
+  const std::string comment =
+      "Imported by `cdpr import caspr` from a CASPR model (CASPR's model library:\n"
+      "github.com/darwinlau/CASPR, data/model_config/models/SCDM/spatial_manipulators):\n"
+      "  bodies " +
+      std::filesystem::path(args.bodies).filename().string() + ", cables " +
+      std::filesystem::path(args.cables).filename().string() + ", cable set \"" + model.cable_set +
+      "\".\n"
+      "World frame = CASPR's base frame, platform frame = link 1's joint frame. CASPR's pose\n"
+      "q = [x y z a b g] has R = Rx(a) Ry(b) Rz(g); cdpr's R = Rz(yaw) Ry(pitch) Rx(roll).";
+  const std::string text = io::robot_file_yaml(model.robot, comment);
+  (void)io::parse_robot_description(text, args.out);  // what is written must load as it is
+  io::write_file_atomic(args.out, text);
+  std::fprintf(stderr, "cdpr: wrote %s: \"%s\", %zu cables (cable set \"%s\")\n", args.out.c_str(),
+               model.robot.name.c_str(), model.robot.cables.size(), model.cable_set.c_str());
+  return kExitOk;
+}
+
+}  // namespace cdpr::cli

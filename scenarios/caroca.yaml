@@ -1,0 +1,22 @@
+# CAROCA (robots/caroca.yaml, 150 kg, cables 0..1000 N): a waypoint task — three rest-to-rest legs
+# through four poses (one with a 0.1 rad yaw), then a hold with a small gust. The gains are the
+# paper's scaled to the 150 kg platform (PID+, MPC pose weight) and to the 1 kN cables (MPC rate).
+robot: ../robots/caroca.yaml
+control_period: 0.001
+trajectory:
+  waypoints:
+    - [ 0.0,  0.0, 1.0, 0.0, 0.0, 0.0]
+    - [ 0.5,  0.5, 1.2, 0.0, 0.0, 0.0]
+    - [-0.5,  0.5, 1.2, 0.0, 0.0, 0.1]
+    - [ 0.0, -0.5, 1.0, 0.0, 0.0, 0.0]
+  max_velocity: 0.5
+  max_acceleration: 0.5
+  max_jerk: 2.0
+  hold: 1.0
+disturbances:
+  - {start: 8.0, duration: 0.1, wrench: [20.0, 20.0, 100.0, 0.0, 0.0, 5.0]}
+controllers:
+  pid_plus: {kp: 10700.0, ki: 10700.0, kd: 10700.0}
+  smc: {ce: 2.0e-3, cd: 36.0, q: 40.0, k: 0.2, boundary_translation: 6.0e-4, boundary_rotation: 0.5}
+  mpc: {horizon: 20, weight_pose: 9.0e8, weight_velocity: 1.0e-2, weight_tension: 2.0e-5, max_tension_rate: 1.0e5}
+tension_distribution: {wrench_weights: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]}
