@@ -36,7 +36,12 @@ TrajectorySample WaypointTrajectory::sample(double t) const {
   const auto after = std::upper_bound(arrival_times_.begin() + 1, arrival_times_.end() - 1, t);
   const auto k = static_cast<std::size_t>(after - (arrival_times_.begin() + 1));
   // Leg 0 starts at exactly 0, so a two-waypoint trajectory samples its leg at t itself.
-  return legs_[k].sample(k == 0 ? t : t - arrival_times_[k]);
+  if (k == 0) return legs_[0].sample(t);
+  // From the leg's arrival time on it is at rest on its goal, whatever the rounding of the
+  // accumulated start time.
+  double local = t - arrival_times_[k];
+  if (t >= arrival_times_[k + 1]) local = std::max(local, legs_[k].motion_duration());
+  return legs_[k].sample(local);
 }
 
 }  // namespace cdpr::trajectory

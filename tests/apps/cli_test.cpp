@@ -145,3 +145,41 @@ TEST(CliSimulate, UnknownControllerIsABadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string caspr_fixture(const std::string& name) {
+  return cdpr::test::source_dir() + "/tests/io/data/caspr/" + name;
+}
+
+TEST(CliImportCaspr, WritesARobotFileThatInspects) {
+  const fs::path dir = temp_dir("import_caspr");
+  const std::string robot = (dir / "cogiro.yaml").string();
+  const Output o = run("import caspr '" + caspr_fixture("CoGiRo_bodies.xml") + "' '" +
+                       caspr_fixture("CoGiRo_cables.xml") + "' --out '" + robot + "'");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(slurp(robot).find("# Imported by `cdpr import caspr`"), std::string::npos);
+  const Output inspect = run("inspect '" + robot + "' --pose 0 0 2 0 0 0");
+  ASSERT_EQ(inspect.status, 0) << inspect.err;
+  EXPECT_NEAR(nlohmann::json::parse(inspect.out)["gravity_wrench"][2].get<double>(),
+              -91.058 * 9.81, 1e-9);
+}
+
+TEST(CliImportCaspr, RefusesPulleysAndSeveralLinksInOneLineWithExit2) {
+  const fs::path dir = temp_dir("import_caspr_bad");
+  const std::string out = (dir / "never.yaml").string();
+  for (const std::string& args :
+       {"'" + caspr_fixture("CAROCA_bodies.xml") + "' '" + caspr_fixture("CAROCA_cables.xml") +
+            "' --cable-set with_rotating_pulleys",
+        "'" + caspr_fixture("two_links_bodies.xml") + "' '" + caspr_fixture("CoGiRo_cables.xml") + "'",
+        "'" + caspr_fixture("CoGiRo_bodies.xml") + "' '" + caspr_fixture("CoGiRo_cables.xml") +
+            "' --cable-set nope",
+        "'" + caspr_fixture("missing.xml") + "' '" + caspr_fixture("CoGiRo_cables.xml") + "'"}) {
+    const Output o = run("import caspr " + args + " --out '" + out + "'");
+    EXPECT_EQ(o.status, 2) << args << ": " << o.err;
+    EXPECT_EQ(count_lines(o.err), 1) << o.err;
+    EXPECT_FALSE(fs::exists(out)) << "nothing half-written";
+  }
+}
+
+}  // namespace

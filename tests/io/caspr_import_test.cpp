@@ -68,8 +68,9 @@ TEST(CasprImport, InertiaAboutTheJointIsMovedToTheCom) {
   const CasprModel com = load_caspr(fixture("CoGiRo_bodies.xml"), fixture("CoGiRo_cables.xml"));
   const CasprModel joint =
       load_caspr(fixture("CoGiRo_joint_inertia_bodies.xml"), fixture("CoGiRo_cables.xml"));
-  EXPECT_LT((joint.robot.inertia_com_platform - com.robot.inertia_com_platform).cwiseAbs().maxCoeff(),
-            1e-9);
+  EXPECT_LT(
+      (joint.robot.inertia_com_platform - com.robot.inertia_com_platform).cwiseAbs().maxCoeff(),
+      1e-9);
 }
 
 // attachment_reference="com": the link-1 location is from the CoM, so the joint-frame point is
@@ -77,8 +78,8 @@ TEST(CasprImport, InertiaAboutTheJointIsMovedToTheCom) {
 TEST(CasprImport, ComReferencedAttachmentsAreShiftedByTheCom) {
   const std::string cables = read(fixture("CoGiRo_cables.xml"));
   std::string from_com = cables;
-  for (std::size_t at = 0; (at = from_com.find("attachment_reference=\"joint\"", at)) !=
-                           std::string::npos;)
+  for (std::size_t at = 0;
+       (at = from_com.find("attachment_reference=\"joint\"", at)) != std::string::npos;)
     from_com.replace(at, 28, "attachment_reference=\"com\"");
   const CasprModel a = parse_caspr(read(fixture("CoGiRo_bodies.xml")), "b", cables, "c");
   const CasprModel b = parse_caspr(read(fixture("CoGiRo_bodies.xml")), "b", from_com, "c");
@@ -159,16 +160,21 @@ TEST(CasprImport, RefusesWhatCdprCannotRepresent) {
       {"planar joint", import_error(replaced(bodies, "SPATIAL_EULER_XYZ", "PLANAR_XY"), cables),
        "joint@type: got 'PLANAR_XY'; expected a 6-DoF spatial joint"},
       {"offset parent",
-       import_error(replaced(bodies, "<location>0.0 0.0 0.0</location>", "<location>1 0 0</location>"),
-                    cables),
+       import_error(
+           replaced(bodies, "<location>0.0 0.0 0.0</location>", "<location>1 0 0</location>"),
+           cables),
        "parent/location: got '1 0 0'; expected 0 0 0"},
       {"nan mass", import_error(replaced(bodies, "91.058", "nan"), cables),
-       "b.xml:8: bodies_system/links/link_rigid/physical/mass: got 'nan'; expected a finite number (kg)"},
-      {"short location", import_error(bodies, replaced(cables, "-7.1775 -5.4361 5.3911", "-7.1775 -5.4361")),
+       "b.xml:8: bodies_system/links/link_rigid/physical/mass: got 'nan'; expected a finite number "
+       "(kg)"},
+      {"short location",
+       import_error(bodies, replaced(cables, "-7.1775 -5.4361 5.3911", "-7.1775 -5.4361")),
        "attachment[1]/location: got '-7.1775 -5.4361'; expected 3 finite numbers (m)"},
       {"missing force", import_error(bodies, replaced(cables, "<force_max>5000</force_max>", "")),
        "properties/force_max: got nothing; expected a finite number (N)"},
-      {"bad limits", import_error(bodies, replaced(cables, "<force_max>5000</force_max>", "<force_max>50</force_max>")),
+      {"bad limits",
+       import_error(bodies,
+                    replaced(cables, "<force_max>5000</force_max>", "<force_max>50</force_max>")),
        "c.xml: cables[0].tension.max: got 50; expected a finite number > tension.min = 100 (N)"},
       {"negative mass", import_error(replaced(bodies, "91.058", "-1"), cables),
        "b.xml: platform.mass: got -1"},
@@ -177,8 +183,9 @@ TEST(CasprImport, RefusesWhatCdprCannotRepresent) {
   };
   for (const Case& c : cases) {
     if (std::string(c.name) == "cables file") {
-      EXPECT_NE(c.error.find("c.xml:3: bodies_system: got <bodies_system>; expected a CASPR cables file"),
-                std::string::npos)
+      EXPECT_NE(
+          c.error.find("c.xml:3: bodies_system: got <bodies_system>; expected a CASPR cables file"),
+          std::string::npos)
           << c.error;
       continue;
     }

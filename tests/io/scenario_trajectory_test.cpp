@@ -71,8 +71,9 @@ TEST(ScenarioTrajectory, TwoWaypointsAreTodaysLineBitForBit) {
 
 TEST(ScenarioTrajectory, WaypointsPassThroughEveryPose) {
   const Scenario s = parse_scenario(
-      scenario_with("  waypoints: [[2, -1, 4, 0, 0, 0], [2, 0, 4.5, 0, 0, 0], [1.5, 0, 4, 0, 0, 0]]\n" +
-                    kBounds),
+      scenario_with(
+          "  waypoints: [[2, -1, 4, 0, 0, 0], [2, 0, 4.5, 0, 0, 0], [1.5, 0, 4, 0, 0, 0]]\n" +
+          kBounds),
       "w.yaml", ".");
   ASSERT_EQ(s.waypoints.size(), 3U);
   const std::vector<double> arrivals = s.reference->knot_times();
@@ -109,10 +110,12 @@ TEST(ScenarioTrajectory, CsvErrorsAreOneLineWithFileLineAndColumn) {
   EXPECT_EQ(csv_error(header + "0,2,-1,4,0,0,0\n"),
             "task.csv:2: rows: got 1 data rows; expected at least 2 timed poses after the header");
   EXPECT_EQ(csv_error("time,x,y,z\n0,1,2,3\n"),
-            "task.csv:1: header: got 'time,x,y,z'; expected the header t,x,y,z,roll,pitch,yaw");
-  EXPECT_EQ(csv_error(header + "0,2,-1,4,0,0\n"),
-            "task.csv:2: row: got 6 values; expected 7 comma-separated numbers t,x,y,z,roll,pitch,yaw");
-  EXPECT_EQ(csv_error(""), "task.csv:1: header: got nothing; expected the header t,x,y,z,roll,pitch,yaw");
+            "task.csv:1: header: got time,x,y,z; expected the header t,x,y,z,roll,pitch,yaw");
+  EXPECT_EQ(
+      csv_error(header + "0,2,-1,4,0,0\n"),
+      "task.csv:2: row: got 6 values; expected 7 comma-separated numbers t,x,y,z,roll,pitch,yaw");
+  EXPECT_EQ(csv_error(""),
+            "task.csv:1: header: got nothing; expected the header t,x,y,z,roll,pitch,yaw");
   // Comments and blank lines are skipped; CRLF files read.
   EXPECT_EQ(parse_trajectory_csv("# recorded\r\n" + header + "\n0,2,-1,4,0,0,0\r\n1,2,0,4,0,0,0\n")
                 .size(),
@@ -135,12 +138,12 @@ class CsvScenario : public ::testing::Test {
 };
 
 TEST_F(CsvScenario, LoadsAndChecksTheBounds) {
-  write_csv("t,x,y,z,roll,pitch,yaw\n10,2,-1,4,0,0,0\n12,2,-0.6,4.2,0,0,0.05\n14,2,0,4.5,0,0,0\n");
+  write_csv("t,x,y,z,roll,pitch,yaw\n10,2,-1,4,0,0,0\n16,2,-0.6,4.2,0,0,0.05\n22,2,0,4.5,0,0,0\n");
   const Scenario s = parse_scenario(scenario_with("  csv: task.csv\n" + kBounds + "  hold: 0.5\n"),
                                     "s.yaml", dir());
   EXPECT_EQ(s.trajectory_csv, (dir_ / "task.csv").lexically_normal().string());
-  EXPECT_DOUBLE_EQ(s.reference->duration(), 4.5);  // times shifted to start at 0, then the hold
-  EXPECT_LT((s.reference->sample(2.0).pose.head<3>() - Vector3(2, -0.6, 4.2)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(s.reference->duration(), 12.5);  // times shifted to start at 0, then the hold
+  EXPECT_LT((s.reference->sample(6.0).pose.head<3>() - Vector3(2, -0.6, 4.2)).norm(), 1e-12);
 
   // The same task in 0.4 s per leg is faster than the bounds allow: refused with where and why.
   write_csv("t,x,y,z,roll,pitch,yaw\n0,2,-1,4,0,0,0\n0.4,2,-0.6,4.2,0,0,0\n0.8,2,0,4.5,0,0,0\n");

@@ -263,6 +263,37 @@ TEST(Preflight, ZeroLengthCableIsRefusedNamingTheCable) {
   EXPECT_NE(report.summary().find("cables[5]"), std::string::npos) << report.summary();
 }
 
+// A reference whose pose at one knot time (between two 10 ms grid samples) is above the top
+// drawing points, where no tension holds the platform: only a check of the knot sees it.
+class KnotSpike final : public trajectory::Trajectory {
+ public:
+  explicit KnotSpike(bool report_knot) : report_knot_(report_knot) {}
+  double duration() const override { return 0.1; }
+  trajectory::TrajectorySample sample(double t) const override {
+    trajectory::TrajectorySample s;
+    s.pose = test::paper_trajectory().start;
+    if (t == kKnot) s.pose[2] = 20.0;  // above the 13 m towers
+    return s;
+  }
+  std::vector<double> knot_times() const override {
+    return report_knot_ ? std::vector<double>{kKnot} : std::vector<double>{};
+  }
+  static constexpr double kKnot = 0.045;
+
+ private:
+  bool report_knot_;
+};
+
+TEST(Preflight, KnotTimesOfTheReferenceAreCheckedBetweenGridSamples) {
+  const auto robot = test::hephaestus_standin();
+  EXPECT_NE(preflight(*robot, KnotSpike(false), {}).verdict, PreflightVerdict::refused);
+  const PreflightReport report = preflight(*robot, KnotSpike(true), {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();
+  EXPECT_EQ(report.failure, PreflightFailure::wrench_infeasible);
+  EXPECT_EQ(report.failure_time, KnotSpike::kKnot);
+  EXPECT_EQ(report.samples, 6);  // 0, 10, 20, 30, 40 ms and the knot
+}
+
 TEST(Preflight, LongReferencesAreSampledWithinTheBudget) {
   const model::RobotModel robot = standin_with_com(Vector3(0.0, 0.5, 0.0));
   trajectory::LineTrajectoryConfig c = test::paper_trajectory();

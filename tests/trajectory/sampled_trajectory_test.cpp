@@ -61,7 +61,8 @@ TEST(SampledTrajectory, PassesThroughEverySampleAndRestsAtBothEnds) {
     EXPECT_NEAR(knots[i], samples[i].time - samples[0].time, 1e-12);
     const TrajectorySample s = traj.sample(knots[i]);
     EXPECT_TRUE(matrices_near(s.pose.head<3>(), samples[i].pose.head<3>(), 1e-12)) << i;
-    EXPECT_TRUE(matrices_near(s.rotation, rotation_from_rpy(samples[i].pose.tail<3>()), 1e-12)) << i;
+    EXPECT_TRUE(matrices_near(s.rotation, rotation_from_rpy(samples[i].pose.tail<3>()), 1e-12))
+        << i;
   }
   EXPECT_LT(traj.sample(0.0).velocity.norm(), 1e-12);
   EXPECT_LT(traj.sample(traj.motion_duration()).velocity.norm(), 1e-12);
