@@ -37,6 +37,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(tinyxml2 REQUIRED)  # CASPR model import (io layer, private)
 
 # Where the study scripts live, so that `cdpr compare` finds them from the build tree and when
 # installed. The installed location wins when it exists.
@@ -86,7 +87,7 @@ cdpr_add_layer(tension DEPS model qp)
 cdpr_add_layer(analysis DEPS tension trajectory PRIVATE_LIBS Threads::Threads)
 cdpr_add_layer(control DEPS analysis trajectory)
 cdpr_add_layer(sim DEPS control)
-cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
+cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 target_compile_definitions(cdpr_io PRIVATE
   CDPR_PYTHON_SOURCE_DIR="${CDPR_PYTHON_SOURCE_DIR}"
   CDPR_PYTHON_INSTALL_DIR="${CDPR_PYTHON_INSTALL_DIR}")

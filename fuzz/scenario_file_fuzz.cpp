@@ -16,10 +16,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const cdpr::io::Scenario scenario =
         cdpr::io::parse_scenario(text, "fuzz.yaml", CDPR_FUZZ_SCENARIO_DIR);
-    const cdpr::trajectory::LineTrajectory reference(scenario.trajectory);
-    cdpr::sim::PreflightSettings settings;
+    const auto reference_ptr = scenario.make_reference();
+    const cdpr::trajectory::Trajectory& reference = *reference_ptr;
+    cdpr::analysis::PreflightSettings settings;
     settings.max_samples = 20;  // bounded work per input
-    const cdpr::sim::PreflightReport report =
+    const cdpr::analysis::PreflightReport report =
         cdpr::analysis::preflight(*scenario.robot, reference, scenario.tension, settings);
     if (report.summary().find('\n') != std::string::npos) std::abort();
   } catch (const cdpr::InputError& error) {

@@ -12,6 +12,7 @@
 
 #include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/io/robot_file.hpp"
+#include "scenario_trajectory.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -23,17 +24,9 @@ constexpr long long kMinHorizon = 2;      // see read_mpc
 constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
 // The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
 constexpr long long kMaxMpcVariables = 2000;
-// The record and timeseries.csv hold every control sample (about 1 kB each with the CSV text).
-constexpr double kMaxControlSamples = 1e6;
 // A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
 constexpr double kMaxPolePeriodProduct = 2.0;
 
-// A time for a message: six significant digits are enough to see it (5.02678 s, not 5.0267799…).
-std::string rounded(double seconds) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", seconds);
-  return text;
-}
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -79,112 +72,6 @@ std::string resolve_robot_path(const YAML::Node& node, const std::string& scenar
   const std::filesystem::path resolved =
       robot.is_absolute() ? robot : std::filesystem::path(base_dir) / robot;
   return resolved.lexically_normal().string();
-}
-
-// The trajectory field whose limit sets the run's length: the one whose tenfold value shortens
-// the run most (the hold when it is longer than the motion). A too-long run is that field's
-// error, so the message names what the user must change.
-std::string longest_run_field(const trajectory::LineTrajectoryConfig& config) {
-  const double motion = trajectory::LineTrajectory(config).motion_duration();
-  if (config.hold > motion) return "trajectory.hold";
-  struct Candidate {
-    const char* field;
-    double trajectory::ProfileLimits::*limit;
-    bool rotation;
-  };
-  const Candidate candidates[] = {
-      {"trajectory.max_velocity", &trajectory::ProfileLimits::max_velocity, false},
-      {"trajectory.max_acceleration", &trajectory::ProfileLimits::max_acceleration, false},
-      {"trajectory.max_jerk", &trajectory::ProfileLimits::max_jerk, false},
-      {"trajectory.max_angular_velocity", &trajectory::ProfileLimits::max_velocity, true},
-      {"trajectory.max_angular_acceleration", &trajectory::ProfileLimits::max_acceleration, true},
-      {"trajectory.max_angular_jerk", &trajectory::ProfileLimits::max_jerk, true},
-  };
-  std::string best = "trajectory.max_velocity";
-  double best_motion = motion;
-  for (const Candidate& c : candidates) {
-    trajectory::LineTrajectoryConfig faster = config;
-    trajectory::ProfileLimits& limits = c.rotation ? faster.rotation_limits : faster.limits;
-    if (c.rotation && limits.max_velocity == 0.0) continue;  // unset: the linear limits apply
-    limits.*c.limit *= 10.0;
-    double shorter = motion;
-    try {
-      shorter = trajectory::LineTrajectory(faster).motion_duration();
-    } catch (const ArgumentError&) {
-      continue;
-    }
-    if (shorter < best_motion) best = c.field, best_motion = shorter;
-  }
-  return best;
-}
-
-// The trajectory must be one LineTrajectory accepts, with a finite duration that the run can
-// record: a config it refuses (huge distances overflow the profile) is the file's error.
-double check_trajectory(const YAML::Node& node, const trajectory::LineTrajectoryConfig& config,
-                        double control_period, const std::string& file) {
-  double duration = 0.0;
-  try {
-    duration = trajectory::LineTrajectory(config).duration();
-  } catch (const ArgumentError& error) {
-    fail(node, "trajectory", std::string("a trajectory it cannot plan (") + error.what() + ")",
-         "finite poses and limits giving a finite motion", file);
-  }
-  if (!std::isfinite(duration))
-    fail(node, "trajectory", "a motion of non-finite duration",
-         "limits giving a finite motion time", file);
-  const double samples = duration / control_period;
-  if (!(samples <= kMaxControlSamples)) {
-    const std::string field = longest_run_field(config);
-    const std::string key = field.substr(field.find('.') + 1);
-    const YAML::Node at = optional(node, key);
-    fail(at.IsDefined() ? at : node, field,
-         describe(at) + ", which makes a " + rounded(duration) + " s run (" +
-             format_number(std::floor(samples)) + " control samples at control_period " +
-             format_number(control_period) + " s)",
-         "a value giving at most " + format_number(kMaxControlSamples) +
-             " control samples (raise a limit, shorten the hold, or lengthen control_period)",
-         file);
-  }
-  return duration;
-}
-
-trajectory::LineTrajectoryConfig read_trajectory(const YAML::Node& node, const std::string& file) {
-  const std::string path = "trajectory";
-  check_keys(node,
-             {"start", "goal", "max_velocity", "max_acceleration", "max_jerk", "hold",
-              "max_angular_velocity", "max_angular_acceleration", "max_angular_jerk"},
-             path, file);
-  trajectory::LineTrajectoryConfig c;
-  const std::string pose_text = "a list of 6 finite numbers [x y z roll pitch yaw] (m, rad)";
-  c.start = read_vector6(require(node, "start", path, file, pose_text), "trajectory.start", file);
-  c.goal = read_vector6(require(node, "goal", path, file, pose_text), "trajectory.goal", file);
-  c.limits.max_velocity = read_positive(node, "max_velocity", path, file, "m/s");
-  c.limits.max_acceleration = read_positive(node, "max_acceleration", path, file, "m/s^2");
-  c.limits.max_jerk = read_positive(node, "max_jerk", path, file, "m/s^3");
-  if (const YAML::Node hold = optional(node, "hold"); hold.IsDefined())
-    c.hold = read_number_at_least(hold, "trajectory.hold", file, 0.0, false, "s");
-
-  // The limits of a pure rotation: all three or none (then the linear limits' numbers apply).
-  const YAML::Node w = optional(node, "max_angular_velocity");
-  const YAML::Node dw = optional(node, "max_angular_acceleration");
-  const YAML::Node ddw = optional(node, "max_angular_jerk");
-  const int given = static_cast<int>(w.IsDefined()) + static_cast<int>(dw.IsDefined()) +
-                    static_cast<int>(ddw.IsDefined());
-  if (given > 0 && given < 3) {
-    const char* missing = !w.IsDefined()    ? "max_angular_velocity"
-                          : !dw.IsDefined() ? "max_angular_acceleration"
-                                            : "max_angular_jerk";
-    fail(node, child_path(path, missing), "nothing",
-         "all three angular limits or none (they go together)", file);
-  }
-  if (given == 3) {
-    c.rotation_limits.max_velocity =
-        read_positive(node, "max_angular_velocity", path, file, "rad/s");
-    c.rotation_limits.max_acceleration =
-        read_positive(node, "max_angular_acceleration", path, file, "rad/s^2");
-    c.rotation_limits.max_jerk = read_positive(node, "max_angular_jerk", path, file, "rad/s^3");
-  }
-  return c;
 }
 
 std::vector<sim::Disturbance> read_disturbances(const YAML::Node& node, const std::string& file) {
@@ -393,11 +280,16 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   sc.simulation.control_period =
       read_number_at_least(period, "control_period", file, 0.0, true, "s");
 
-  const YAML::Node trajectory_node =
-      require(root, "trajectory", "", file, "a map with start, goal, max_velocity, ...");
-  sc.trajectory = read_trajectory(trajectory_node, file);
-  const double run_end =
-      check_trajectory(trajectory_node, sc.trajectory, sc.simulation.control_period, file);
+  const YAML::Node trajectory_node = require(root, "trajectory", "", file,
+                                             "a map with start and goal (or waypoints, or csv), "
+                                             "max_velocity, ...");
+  ScenarioTrajectory trajectory =
+      read_scenario_trajectory(trajectory_node, file, base_dir, sc.simulation.control_period);
+  sc.trajectory = trajectory.line;
+  sc.waypoints = std::move(trajectory.waypoints);
+  sc.trajectory_csv = std::move(trajectory.csv_path);
+  sc.reference = std::move(trajectory.reference);
+  const double run_end = sc.reference->duration();
   if (const YAML::Node d = optional(root, "disturbances"); d.IsDefined()) {
     sc.simulation.disturbances = read_disturbances(d, file);
     check_disturbances_within_run(d, sc.simulation.disturbances, run_end, file);
@@ -428,6 +320,11 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
 }
 
 }  // namespace
+
+std::shared_ptr<const trajectory::Trajectory> Scenario::make_reference() const {
+  if (reference) return reference;
+  return std::make_shared<const trajectory::LineTrajectory>(trajectory);
+}
 
 std::vector<std::string> Scenario::controller_names() const {
   std::vector<std::string> names;
