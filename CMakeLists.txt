@@ -78,6 +78,32 @@ target_compile_definitions(cdpr_io PRIVATE
   CDPR_PYTHON_SOURCE_DIR="${CDPR_PYTHON_SOURCE_DIR}"
   CDPR_PYTHON_INSTALL_DIR="${CDPR_PYTHON_INSTALL_DIR}")
 
+# The replay page (web/): three.js and its OrbitControls from Debian's libjs-three, inlined into
+# one self-contained HTML template at build time and embedded in cdpr_io (see cmake/AssembleReplay.cmake).
+set(CDPR_THREE_JS /usr/share/javascript/three/three.min.js CACHE FILEPATH
+    "three.js, minified (Debian libjs-three)")
+set(CDPR_ORBIT_CONTROLS_JS /usr/share/javascript/three/examples/js/controls/OrbitControls.js
+    CACHE FILEPATH "three.js OrbitControls, UMD build (Debian libjs-three)")
+foreach(js ${CDPR_THREE_JS} ${CDPR_ORBIT_CONTROLS_JS})
+  if(NOT EXISTS ${js})
+    message(FATAL_ERROR "${js} not found: install libjs-three (scripts/install-deps.sh)")
+  endif()
+endforeach()
+set(CDPR_REPLAY_TEMPLATE ${CMAKE_CURRENT_BINARY_DIR}/generated/replay_template.html)
+set(replay_template_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/replay_template.cpp)
+add_custom_command(
+  OUTPUT ${CDPR_REPLAY_TEMPLATE} ${replay_template_cpp}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${CMAKE_CURRENT_SOURCE_DIR}/web -DTHREE_JS=${CDPR_THREE_JS}
+          -DORBIT_CONTROLS_JS=${CDPR_ORBIT_CONTROLS_JS} -DOUT_HTML=${CDPR_REPLAY_TEMPLATE}
+          -DOUT_CPP=${replay_template_cpp} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/AssembleReplay.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/replay.html ${CMAKE_CURRENT_SOURCE_DIR}/web/replay.css
+          ${CMAKE_CURRENT_SOURCE_DIR}/web/replay.js ${CDPR_THREE_JS} ${CDPR_ORBIT_CONTROLS_JS}
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/AssembleReplay.cmake
+  COMMENT "Assembling the replay page (web/ + three.js)")
+target_sources(cdpr_io PRIVATE ${replay_template_cpp})
+set_source_files_properties(${replay_template_cpp} PROPERTIES OBJECT_DEPENDS ${CDPR_REPLAY_TEMPLATE})
+target_include_directories(cdpr_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
+
 add_library(cdpr_cdpr INTERFACE)
 add_library(cdpr::cdpr ALIAS cdpr_cdpr)
 set_target_properties(cdpr_cdpr PROPERTIES EXPORT_NAME cdpr)

@@ -61,3 +61,20 @@ add_test(NAME cdpr_study_python
 set_tests_properties(cdpr_study_python PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CDPR_PYTHON_SOURCE_DIR};MPLBACKEND=Agg"
   LABELS "python;slow" TIMEOUT 900)
+
+# The replay page in a real browser: headless Chromium (Debian chromium) driven over the DevTools
+# protocol by Node (Debian nodejs, no npm packages); see tests/browser/replay_page_test.py.
+if(CDPR_BUILD_APPS)
+  find_program(CDPR_CHROMIUM NAMES chromium chromium-browser)
+  find_program(CDPR_NODE NAMES node nodejs)
+  if(NOT CDPR_CHROMIUM OR NOT CDPR_NODE)
+    message(WARNING "chromium or node not found: the replay_page_browser test will fail "
+                    "(scripts/install-deps.sh installs them)")
+  endif()
+  add_test(NAME replay_page_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_page_test.py
+                   $<TARGET_FILE:cdpr_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_page_browser)
+  set_tests_properties(replay_page_browser PROPERTIES
+    ENVIRONMENT "CDPR_CHROMIUM=${CDPR_CHROMIUM};CDPR_NODE=${CDPR_NODE};MPLBACKEND=Agg"
+    LABELS "browser" TIMEOUT 180)
+endif()

@@ -25,6 +25,7 @@ struct SimulateArgs {
   double dump_from = -1e300, dump_to = 1e300;
   bool quiet = false;
   bool force = false;  // run even when the pre-flight check refuses the task
+  bool replay = true;  // write replay.html
 };
 int run_simulate(const SimulateArgs& args);
 
@@ -34,6 +35,7 @@ struct CompareArgs {
   bool quiet = false;
   bool force = false;
   bool figures = true;
+  bool replay = true;  // write replay.html
 };
 int run_compare(const CompareArgs& args);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/replay.hpp"
 #include "cdpr/io/results.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
@@ -72,7 +73,7 @@ int run_compare(const CompareArgs& args) {
   fs::create_directories(args.out, ec);
   if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
   // A previous study's report must not look like this one's while it runs.
-  for (const char* stale : {"report.md", "metrics.csv"}) fs::remove(fs::path(args.out) / stale, ec);
+  for (const char* stale : {"report.md", "metrics.csv", "replay.html"}) fs::remove(fs::path(args.out) / stale, ec);
 
   std::vector<io::RunOutput> runs;
   bool all_complete = true;
@@ -92,6 +93,11 @@ int run_compare(const CompareArgs& args) {
   io::write_file_atomic((fs::path(args.out) / "scenario.json").string(),
                         io::scenario_json(scenario, reference.duration()));
   io::write_file_atomic((fs::path(args.out) / "metrics.csv").string(), io::metrics_csv(runs));
+  if (args.replay) {
+    std::vector<io::ReplayRun> replay;
+    for (const io::RunOutput& run : runs) replay.push_back(io::replay_run(run));
+    io::write_replay((fs::path(args.out) / "replay.html").string(), scenario, replay);
+  }
   print_summary(runs);
 
   if (args.figures) {

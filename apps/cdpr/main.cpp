@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   cmd_sim->add_option("--dump-to", simulate.dump_to, "last time of the QP dump (s)");
   cmd_sim->add_flag("--quiet", simulate.quiet, "no progress on stderr");
   cmd_sim->add_flag("--force", simulate.force, "run even if the pre-flight check refuses the task");
+  bool sim_no_replay = false;
+  cmd_sim->add_flag("--no-replay", sim_no_replay, "do not write replay.html (the 3D replay page)");
 
   CompareArgs compare;
   auto* cmd_cmp = app.add_subcommand("compare", "Run every controller of a scenario; write the study");
@@ -44,6 +46,8 @@ int main(int argc, char** argv) {
   cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
   bool no_figures = false;
   cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
+  bool cmp_no_replay = false;
+  cmd_cmp->add_flag("--no-replay", cmp_no_replay, "do not write replay.html (the 3D replay page)");
 
   try {
     app.parse(argc, argv);
@@ -57,6 +61,8 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   compare.figures = !no_figures;
+  simulate.replay = !sim_no_replay;
+  compare.replay = !cmp_no_replay;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);

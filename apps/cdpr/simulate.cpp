@@ -4,6 +4,7 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/qp_dump.hpp"
+#include "cdpr/io/replay.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
 #include "cdpr/sim/preflight.hpp"
@@ -49,7 +50,7 @@ int run_simulate(const SimulateArgs& args) {
   std::filesystem::create_directories(args.out, ec);
   if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
   // Results of an earlier run must not pass for this one's if this one fails or is killed.
-  for (const char* stale : {"timeseries.csv", "metrics.json"})
+  for (const char* stale : {"timeseries.csv", "metrics.json", "replay.html"})
     std::filesystem::remove(std::filesystem::path(args.out) / stale, ec);
 
   io::RunOptions options;
@@ -63,6 +64,9 @@ int run_simulate(const SimulateArgs& args) {
   }
   const io::RunOutput run = io::run_scenario(scenario, args.controller, options);
   io::write_run(args.out, run);
+  if (args.replay)
+    io::write_replay((std::filesystem::path(args.out) / "replay.html").string(), scenario,
+                     {io::replay_run(run)});
   if (dump) dump->close();
   if (run.result.status != sim::SimulationStatus::completed) {
     std::fprintf(stderr,

@@ -1,0 +1,126 @@
+// Drives headless Chromium over the DevTools protocol (no npm package: Node's own WebSocket and
+// fetch) through a replay page: opens it from disk at the first instant, seeks to each further
+// instant with #t=, reads back #cdpr-state (data-t, data-pose), records every console error,
+// exception and log error, and saves a screenshot per instant.
+//
+//   node --experimental-websocket replay_driver.mjs CHROMIUM PAGE.html OUT.json SHOT_PREFIX T1 [T2 …]
+import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
+
+const [chromiumPath, pagePath, outPath, shotPrefix, ...instants] = process.argv.slice(2);
+if (!instants.length) {
+  console.error('usage: replay_driver.mjs CHROMIUM PAGE.html OUT.json SHOT_PREFIX T1 [T2 ...]');
+  process.exit(2);
+}
+const profile = mkdtempSync(join(tmpdir(), 'cdpr-replay-'));
+const browser = spawn(chromiumPath, [
+  '--headless', '--no-sandbox', '--remote-debugging-port=0', `--user-data-dir=${profile}`,
+  '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--window-size=1280,860',
+  '--no-first-run', '--no-default-browser-check', '--disable-extensions', '--mute-audio',
+  // Offline: every host name fails to resolve, so any network use would show as an error.
+  '--host-resolver-rules=MAP * ~NOTFOUND', 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe'] });
+const killTimer = setTimeout(() => fail('timed out'), 50000);
+
+function fail(message) {
+  console.error('replay_driver: ' + message);
+  browser.kill('SIGKILL');
+  rmSync(profile, { recursive: true, force: true });
+  process.exit(1);
+}
+
+const endpoint = await new Promise((resolveEndpoint) => {
+  let text = '';
+  browser.stderr.on('data', (chunk) => {
+    text += chunk;
+    const m = /DevTools listening on (ws:\/\/[^\s]+)/.exec(text);
+    if (m) resolveEndpoint(m[1]);
+  });
+  browser.on('exit', (code) => fail('chromium exited early (' + code + '): ' + text.slice(-2000)));
+});
+const port = new URL(endpoint).port;
+const targets = await (await fetch(`http://127.0.0.1:${port}/json/list`)).json();
+const pageTarget = targets.find((t) => t.type === 'page');
+if (!pageTarget) fail('no page target');
+
+const socket = new WebSocket(pageTarget.webSocketDebuggerUrl);
+await new Promise((ok, ko) => { socket.onopen = ok; socket.onerror = () => ko(new Error('websocket')); });
+let nextId = 1;
+const pending = new Map();
+const problems = [];  // console errors, exceptions, log errors
+const waiters = [];
+socket.onmessage = (event) => {
+  const msg = JSON.parse(event.data);
+  if (msg.id && pending.has(msg.id)) {
+    const { ok, ko } = pending.get(msg.id);
+    pending.delete(msg.id);
+    if (msg.error) ko(new Error(JSON.stringify(msg.error))); else ok(msg.result);
+    return;
+  }
+  if (msg.method === 'Runtime.consoleAPICalled' && (msg.params.type === 'error' || msg.params.type === 'assert'))
+    problems.push('console.' + msg.params.type + ': ' + msg.params.args.map((a) => a.value ?? a.description).join(' '));
+  if (msg.method === 'Runtime.exceptionThrown')
+    problems.push('exception: ' + (msg.params.exceptionDetails.exception?.description ?? msg.params.exceptionDetails.text));
+  if (msg.method === 'Log.entryAdded' && msg.params.entry.level === 'error')
+    problems.push('log: ' + msg.params.entry.text + ' ' + (msg.params.entry.url ?? ''));
+  for (const w of waiters.splice(0)) w(msg);
+};
+function send(method, params = {}) {
+  const id = nextId++;
+  socket.send(JSON.stringify({ id, method, params }));
+  return new Promise((ok, ko) => pending.set(id, { ok, ko }));
+}
+async function evaluate(expression) {
+  const r = await send('Runtime.evaluate', { expression, returnByValue: true, awaitPromise: true });
+  if (r.exceptionDetails) throw new Error('evaluate: ' + r.exceptionDetails.text);
+  return r.result.value;
+}
+const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
+//! Waits until #cdpr-state shows the instant asked (the page clamps it into the run).
+async function waitForState(asked) {
+  for (let i = 0; i < 200; ++i) {
+    const s = await evaluate(`(() => { const e = document.getElementById('cdpr-state');
+      return e ? { t: e.getAttribute('data-t'), pose: e.getAttribute('data-pose') } : null; })()`);
+    if (s && s.t !== '' && s.pose !== '') {
+      const shown = Number(s.t);
+      if (Math.abs(shown - asked) < 1e-9 || i > 20) return { asked, t: shown, pose: JSON.parse(s.pose) };
+    }
+    await sleep(25);
+  }
+  fail('#cdpr-state never showed t = ' + asked);
+}
+// Two animation frames: the WebGL view has drawn what the state says.
+const framesDrawn = `new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(() => ok(true))))`;
+
+await send('Runtime.enable');
+await send('Log.enable');
+await send('Page.enable');
+const url = pathToFileURL(resolve(pagePath)).href;
+const loaded = new Promise((ok) => waiters.push(function wait(msg) {
+  if (msg.method === 'Page.loadEventFired') ok(); else waiters.push(wait);
+}));
+await send('Page.navigate', { url: url + '#t=' + instants[0] });
+await loaded;
+const states = [];
+for (let i = 0; i < instants.length; ++i) {
+  if (i > 0) await evaluate(`location.hash = '#t=${instants[i]}'; true`);
+  states.push(await waitForState(Number(instants[i])));
+  await evaluate(framesDrawn);
+  const shot = await send('Page.captureScreenshot', { format: 'png' });
+  const file = `${shotPrefix}${i}.png`;
+  writeFileSync(file, Buffer.from(shot.data, 'base64'));
+  states[i].screenshot = file;
+}
+const page = await evaluate(`({ title: document.getElementById('title').textContent,
+  documentTitle: document.title, images: document.querySelectorAll('img').length,
+  runs: Array.from(document.querySelectorAll('#runs label')).map((l) => l.textContent),
+  webgl: document.querySelector('#view canvas') !== null })`);
+await sleep(200);  // late errors (a failing frame) still count
+writeFileSync(outPath, JSON.stringify({ states, problems, page }, null, 1));
+clearTimeout(killTimer);
+socket.close();
+browser.kill('SIGTERM');
+await new Promise((ok) => { browser.removeAllListeners('exit'); browser.on('exit', ok); setTimeout(ok, 3000); });
+rmSync(profile, { recursive: true, force: true });
