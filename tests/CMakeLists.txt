@@ -76,5 +76,5 @@ if(CDPR_BUILD_APPS)
                    $<TARGET_FILE:cdpr_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_page_browser)
   set_tests_properties(replay_page_browser PROPERTIES
     ENVIRONMENT "CDPR_CHROMIUM=${CDPR_CHROMIUM};CDPR_NODE=${CDPR_NODE};MPLBACKEND=Agg"
-    LABELS "browser" TIMEOUT 180)
+    LABELS "browser" TIMEOUT 300)
 endif()

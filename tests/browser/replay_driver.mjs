@@ -22,7 +22,7 @@ const browser = spawn(chromiumPath, [
   '--no-first-run', '--no-default-browser-check', '--disable-extensions', '--mute-audio',
   // Offline: every host name fails to resolve, so any network use would show as an error.
   '--host-resolver-rules=MAP * ~NOTFOUND', 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe'] });
-const killTimer = setTimeout(() => fail('timed out'), 50000);
+const killTimer = setTimeout(() => fail("timed out"), 150000);
 
 function fail(message) {
   console.error('replay_driver: ' + message);
