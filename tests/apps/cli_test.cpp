@@ -144,4 +144,23 @@ TEST(CliSimulate, UnknownControllerIsABadInput) {
   EXPECT_FALSE(fs::exists(d / "metrics.json"));
 }
 
+TEST(CliSimulate, WritesTheReplayPageUnlessNoReplay) {
+  const fs::path d = temp_dir("sim_replay");
+  Output o = run("simulate '" + cdpr::test::example_scenario() + "' --controller pid_plus --out '" +
+                 d.string() + "' --quiet");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const std::string page = slurp(d / "replay.html");
+  EXPECT_NE(page.find("id=\"cdpr-state\""), std::string::npos);
+  EXPECT_NE(page.find("\"controller\":\"pid_plus\""), std::string::npos);
+  const std::string metrics = slurp(d / "metrics.json");
+  // --no-replay: no page (an old one is removed), the same results.
+  o = run("simulate '" + cdpr::test::example_scenario() + "' --controller pid_plus --out '" +
+          d.string() + "' --quiet --no-replay");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_FALSE(fs::exists(d / "replay.html"));
+  const auto before = nlohmann::json::parse(metrics),
+             after = nlohmann::json::parse(slurp(d / "metrics.json"));
+  EXPECT_EQ(before["max_translation_error"], after["max_translation_error"]);
+}
+
 }  // namespace
