@@ -9,6 +9,8 @@ packages=(
   coinor-libipopt-dev            # independent QP solver, for the cross-check tests only
   clang libclang-rt-14-dev       # libFuzzer target of the YAML loaders
   python3 python3-matplotlib python3-numpy   # figures of `cdpr compare`
+  libjs-three                    # three.js, inlined into replay.html at build time
+  chromium nodejs                # the replay page's test in a headless browser
 )
 missing=()
 for p in "${packages[@]}"; do

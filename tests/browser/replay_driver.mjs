@@ -1,9 +1,10 @@
-// Drives headless Chromium over the DevTools protocol (no npm package: Node's own WebSocket and
-// fetch) through a replay page: opens it from disk at the first instant, seeks to each further
-// instant with #t=, reads back #cdpr-state (data-t, data-pose), records every console error,
-// exception and log error, and saves a screenshot per instant.
+// Drives headless Chromium over the DevTools protocol through a replay page: opens it from disk at
+// the first instant, seeks to each further instant with #t=, reads back #cdpr-state (data-t,
+// data-pose), records every console error, exception and log error, and saves a screenshot per
+// instant. The protocol runs over a pipe (--remote-debugging-pipe: NUL-separated JSON on fds 3
+// and 4), so it needs no npm package, no WebSocket and no port: Debian's nodejs 18 will do.
 //
-//   node --experimental-websocket replay_driver.mjs CHROMIUM PAGE.html OUT.json SHOT_PREFIX T1 [T2 …]
+//   node replay_driver.mjs CHROMIUM PAGE.html OUT.json SHOT_PREFIX T1 [T2 …]
 import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -17,12 +18,16 @@ if (!instants.length) {
 }
 const profile = mkdtempSync(join(tmpdir(), 'cdpr-replay-'));
 const browser = spawn(chromiumPath, [
-  '--headless', '--no-sandbox', '--remote-debugging-port=0', `--user-data-dir=${profile}`,
+  '--headless', '--no-sandbox', '--remote-debugging-pipe', `--user-data-dir=${profile}`,
   '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--window-size=1280,860',
   '--no-first-run', '--no-default-browser-check', '--disable-extensions', '--mute-audio',
   // Offline: every host name fails to resolve, so any network use would show as an error.
-  '--host-resolver-rules=MAP * ~NOTFOUND', 'about:blank'], { stdio: ['ignore', 'ignore', 'pipe'] });
-const killTimer = setTimeout(() => fail("timed out"), 150000);
+  '--host-resolver-rules=MAP * ~NOTFOUND', 'about:blank'],
+  { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });
+let chromiumLog = '';
+browser.stderr.on('data', (chunk) => { chromiumLog = (chromiumLog + chunk).slice(-4000); });
+browser.on('exit', (code) => fail('chromium exited early (' + code + '): ' + chromiumLog));
+const killTimer = setTimeout(() => fail('timed out'), 150000);
 
 function fail(message) {
   console.error('replay_driver: ' + message);
@@ -31,28 +36,12 @@ function fail(message) {
   process.exit(1);
 }
 
-const endpoint = await new Promise((resolveEndpoint) => {
-  let text = '';
-  browser.stderr.on('data', (chunk) => {
-    text += chunk;
-    const m = /DevTools listening on (ws:\/\/[^\s]+)/.exec(text);
-    if (m) resolveEndpoint(m[1]);
-  });
-  browser.on('exit', (code) => fail('chromium exited early (' + code + '): ' + text.slice(-2000)));
-});
-const port = new URL(endpoint).port;
-const targets = await (await fetch(`http://127.0.0.1:${port}/json/list`)).json();
-const pageTarget = targets.find((t) => t.type === 'page');
-if (!pageTarget) fail('no page target');
-
-const socket = new WebSocket(pageTarget.webSocketDebuggerUrl);
-await new Promise((ok, ko) => { socket.onopen = ok; socket.onerror = () => ko(new Error('websocket')); });
 let nextId = 1;
+let session = undefined;  // the page's session, once attached
 const pending = new Map();
 const problems = [];  // console errors, exceptions, log errors
 const waiters = [];
-socket.onmessage = (event) => {
-  const msg = JSON.parse(event.data);
+function onMessage(msg) {
   if (msg.id && pending.has(msg.id)) {
     const { ok, ko } = pending.get(msg.id);
     pending.delete(msg.id);
@@ -66,12 +55,28 @@ socket.onmessage = (event) => {
   if (msg.method === 'Log.entryAdded' && msg.params.entry.level === 'error')
     problems.push('log: ' + msg.params.entry.text + ' ' + (msg.params.entry.url ?? ''));
   for (const w of waiters.splice(0)) w(msg);
-};
-function send(method, params = {}) {
+}
+let received = '';
+browser.stdio[4].on('data', (chunk) => {
+  received += chunk.toString('utf8');
+  let end;
+  while ((end = received.indexOf('\0')) >= 0) {
+    const text = received.slice(0, end);
+    received = received.slice(end + 1);
+    onMessage(JSON.parse(text));
+  }
+});
+function send(method, params = {}, toBrowser = false) {
   const id = nextId++;
-  socket.send(JSON.stringify({ id, method, params }));
+  const msg = { id, method, params };
+  if (!toBrowser) msg.sessionId = session;
+  browser.stdio[3].write(JSON.stringify(msg) + '\0');
   return new Promise((ok, ko) => pending.set(id, { ok, ko }));
 }
+const { targetInfos } = await send('Target.getTargets', {}, true);
+const pageTarget = targetInfos.find((t) => t.type === 'page');
+if (!pageTarget) fail('no page target');
+session = (await send('Target.attachToTarget', { targetId: pageTarget.targetId, flatten: true }, true)).sessionId;
 async function evaluate(expression) {
   const r = await send('Runtime.evaluate', { expression, returnByValue: true, awaitPromise: true });
   if (r.exceptionDetails) throw new Error('evaluate: ' + r.exceptionDetails.text);
@@ -120,7 +125,8 @@ const page = await evaluate(`({ title: document.getElementById('title').textCont
 await sleep(200);  // late errors (a failing frame) still count
 writeFileSync(outPath, JSON.stringify({ states, problems, page }, null, 1));
 clearTimeout(killTimer);
-socket.close();
+browser.removeAllListeners('exit');
+const exited = new Promise((ok) => { browser.on('exit', ok); setTimeout(ok, 3000); });
 browser.kill('SIGTERM');
-await new Promise((ok) => { browser.removeAllListeners('exit'); browser.on('exit', ok); setTimeout(ok, 3000); });
+await exited;
 rmSync(profile, { recursive: true, force: true });

@@ -66,7 +66,7 @@ class ReplayPageInBrowser(unittest.TestCase):
         with open(cls.page_path, encoding="utf-8") as f:
             cls.html = f.read()
         cls.result_path = os.path.join(cls.work, "browser.json")
-        subprocess.run([NODE, "--experimental-websocket", "--no-warnings",
+        subprocess.run([NODE,
                         os.path.join(SOURCE, "tests", "browser", "replay_driver.mjs"), CHROMIUM,
                         cls.page_path, cls.result_path, os.path.join(cls.work, "shot"), *INSTANTS],
                        check=True, timeout=170)
