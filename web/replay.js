@@ -133,11 +133,16 @@
     sun.position.set(1, -2, 3);
     scene.add(sun);
     const frameCenter = frameBox.getCenter(new THREE.Vector3());
+    // Look between the frame's centre and the middle of the path, from the front, a little above.
+    const pathBox = new THREE.Box3();
+    for (let k = 0; k < runs[0].t.length; ++k)
+      pathBox.expandByPoint(new THREE.Vector3(runs[0].ref[6 * k], runs[0].ref[6 * k + 1], runs[0].ref[6 * k + 2]));
+    const lookAt = frameCenter.clone().lerp(pathBox.getCenter(new THREE.Vector3()), 0.3);
     camera = new THREE.PerspectiveCamera(45, 1, 0.01 * frameDiagonal, 20 * frameDiagonal);
     camera.up.set(0, 0, 1);
-    camera.position.copy(frameCenter).add(new THREE.Vector3(1.1, -1.5, 0.6).multiplyScalar(frameDiagonal * 0.75));
+    camera.position.copy(lookAt).add(new THREE.Vector3(1.1, -1.5, 0.55).normalize().multiplyScalar(frameDiagonal * 1.3));
     controls = new THREE.OrbitControls(camera, renderer.domElement);
-    controls.target.copy(frameCenter);
+    controls.target.copy(lookAt);
     controls.update();
     controls.addEventListener('change', requestRender);
 
@@ -203,7 +208,7 @@
       runViews.push({ group, platform, cables, path });
     }
     gustArrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.2 * frameDiagonal, 0xffa000,
-                                      0.04 * frameDiagonal, 0.02 * frameDiagonal);
+                                      0.07 * frameDiagonal, 0.035 * frameDiagonal);
     gustArrow.visible = false;
     scene.add(gustArrow);
   }
