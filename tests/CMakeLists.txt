@@ -63,7 +63,8 @@ set_tests_properties(cdpr_study_python PROPERTIES
   LABELS "python;slow" TIMEOUT 900)
 
 # The replay page in a real browser: headless Chromium (Debian chromium) driven over the DevTools
-# protocol by Node (Debian nodejs, no npm packages); see tests/browser/replay_page_test.py.
+# protocol by Node (Debian nodejs, no npm packages); see tests/browser/replay_page_test.py. It checks
+# the page, not memory: "slow" keeps it out of the sanitizer pass.
 if(CDPR_BUILD_APPS)
   find_program(CDPR_CHROMIUM NAMES chromium chromium-browser)
   find_program(CDPR_NODE NAMES node nodejs)
@@ -76,5 +77,5 @@ if(CDPR_BUILD_APPS)
                    $<TARGET_FILE:cdpr_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_page_browser)
   set_tests_properties(replay_page_browser PROPERTIES
     ENVIRONMENT "CDPR_CHROMIUM=${CDPR_CHROMIUM};CDPR_NODE=${CDPR_NODE};MPLBACKEND=Agg"
-    LABELS "browser" TIMEOUT 300)
+    LABELS "browser;slow" TIMEOUT 300)
 endif()
