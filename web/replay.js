@@ -276,7 +276,7 @@
     g.strokeStyle = '#ffffff';
     g.beginPath(); g.moveTo(x(t), top); g.lineTo(x(t), h - bottom); g.stroke();
   }
-  const maxError = Math.max(1e-9, ...runs.map((r) => Math.max(...r.e_trans)));
+  const maxError = Math.max(1e-9, ...runs.map((r) => Math.max(...r.e_trans.map((e) => e ?? 0))));
   function drawPlots(t) {
     const errorSeries = [];
     runs.forEach((run, r) => {

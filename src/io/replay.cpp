@@ -40,16 +40,17 @@ void append_number(std::string& out, double value, int decimals) {
   out += text;
 }
 
+//! `width` values per kept sample, flattened: get(k, c) for each kept k and c < width.
 template <typename Get>
-void append_array(std::string& out, const std::vector<std::size_t>& samples, int width,
-                  int decimals_position, int decimals_rest, int split, Get get) {
+void append_samples(std::string& out, const std::vector<std::size_t>& samples, int width,
+                    int decimals, Get get) {
   out += '[';
   bool first = true;
   for (std::size_t k : samples)
     for (int c = 0; c < width; ++c) {
       if (!first) out += ',';
       first = false;
-      append_number(out, get(k, c), c < split ? decimals_position : decimals_rest);
+      append_number(out, get(k, c), decimals);
     }
   out += ']';
 }
@@ -140,18 +141,17 @@ std::string replay_html(const Scenario& scenario, const std::vector<ReplayRun>& 
     json += ",\"stop_time\":" + format_number(run.result->stop_time);
     json += ",\"message\":" + json_string(run.result->message);
     json += ",\"t\":";
-    append_array(json, samples, 1, 6, 6, 1, [&](std::size_t k, int) { return record.time[k]; });
+    append_samples(json, samples, 1, 6, [&](std::size_t k, int) { return record.time[k]; });
     json += ",\"pose\":";
-    append_array(json, samples, 6, 6, 6, 3,
-                 [&](std::size_t k, int c) { return record.pose[k][c]; });
+    append_samples(json, samples, 6, 6, [&](std::size_t k, int c) { return record.pose[k][c]; });
     json += ",\"ref\":";
-    append_array(json, samples, 6, 6, 6, 3,
-                 [&](std::size_t k, int c) { return record.pose_ref[k][c]; });
+    append_samples(json, samples, 6, 6,
+                   [&](std::size_t k, int c) { return record.pose_ref[k][c]; });
     json += ",\"e_trans\":";
-    append_array(json, samples, 1, 9, 9, 1,
-                 [&](std::size_t k, int) { return record.error_translation[k]; });
+    append_samples(json, samples, 1, 9,
+                   [&](std::size_t k, int) { return record.error_translation[k]; });
     json += ",\"tension\":";
-    append_array(json, samples, m, 2, 2, m, [&](std::size_t k, int c) { return tensions[k][c]; });
+    append_samples(json, samples, m, 2, [&](std::size_t k, int c) { return tensions[k][c]; });
     json += '}';
   }
   json += "]}";
