@@ -89,3 +89,21 @@ if(CDPR_BUILD_APPS)
                    ${CMAKE_CURRENT_BINARY_DIR}/caspr_crosscheck)
   set_tests_properties(cdpr_caspr_crosscheck PROPERTIES LABELS "io;python" TIMEOUT 120)
 endif()
+
+# The replay page in a real browser: headless Chromium (Debian chromium) driven over the DevTools
+# protocol by Node (Debian nodejs, no npm packages); see tests/browser/replay_page_test.py. It checks
+# the page, not memory: "slow" keeps it out of the sanitizer pass.
+if(CDPR_BUILD_APPS)
+  find_program(CDPR_CHROMIUM NAMES chromium chromium-browser)
+  find_program(CDPR_NODE NAMES node nodejs)
+  if(NOT CDPR_CHROMIUM OR NOT CDPR_NODE)
+    message(WARNING "chromium or node not found: the replay_page_browser test will fail "
+                    "(scripts/install-deps.sh installs them)")
+  endif()
+  add_test(NAME replay_page_browser
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_page_test.py
+                   $<TARGET_FILE:cdpr_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_page_browser)
+  set_tests_properties(replay_page_browser PROPERTIES
+    ENVIRONMENT "CDPR_CHROMIUM=${CDPR_CHROMIUM};CDPR_NODE=${CDPR_NODE};MPLBACKEND=Agg"
+    LABELS "browser;slow" TIMEOUT 300)
+endif()

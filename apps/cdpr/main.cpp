@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   cmd_sim->add_option("--dump-to", simulate.dump_to, "last time of the QP dump (s)");
   cmd_sim->add_flag("--quiet", simulate.quiet, "no progress on stderr");
   cmd_sim->add_flag("--force", simulate.force, "run even if the pre-flight check refuses the task");
+  bool sim_no_replay = false;
+  cmd_sim->add_flag("--no-replay", sim_no_replay, "do not write replay.html (the 3D replay page)");
 
   CompareArgs compare;
   auto* cmd_cmp =
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
   cmd_caspr->add_option("--out", import_caspr.out, "robot file to write (YAML)")->required();
   cmd_caspr->add_option("--cable-set", import_caspr.cable_set,
                         "cable set id (default: the file's default_cable_set)");
+  bool cmp_no_replay = false;
+  cmd_cmp->add_flag("--no-replay", cmp_no_replay, "do not write replay.html (the 3D replay page)");
 
   try {
     app.parse(argc, argv);
@@ -119,6 +123,8 @@ int main(int argc, char** argv) {
   }
   compare.figures = !no_figures;
   workspace.figures = !ws_no_figures;
+  simulate.replay = !sim_no_replay;
+  compare.replay = !cmp_no_replay;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
