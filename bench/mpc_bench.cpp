@@ -64,6 +64,7 @@ class Recorder final : public control::Controller {
  public:
   explicit Recorder(control::MpcController& mpc) : mpc_(mpc) {}
   std::string_view name() const override { return "recorder"; }
+  double control_period() const override { return mpc_.control_period(); }
   void reset(double t0, const control::PlatformState& s, const trajectory::Trajectory& r) override {
     mpc_.reset(t0, s, r);
     initial = s;

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cdpr/io/scenario_file.hpp"
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 #include "cdpr/sim/simulation.hpp"
 
 namespace {
@@ -20,7 +20,7 @@ const io::Scenario& paper_scenario() {
 
 void BM_PlantPeriod(benchmark::State& state) {
   const io::Scenario& scenario = paper_scenario();
-  sim::Plant plant(*scenario.robot);
+  sim::RigidPlant plant(*scenario.robot);
   plant.set_state(model::PlatformPose::from_vector(scenario.trajectory.start), TwistVector::Zero());
   const VectorX tensions = VectorX::Constant(scenario.robot->num_cables(), 1500.0);
   const std::vector<sim::Disturbance> none;

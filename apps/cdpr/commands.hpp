@@ -37,6 +37,19 @@ struct CompareArgs {
 };
 int run_compare(const CompareArgs& args);
 
+struct LadderArgs {
+  std::vector<std::string> scenarios;
+  std::string out;
+  std::vector<std::string> controllers;  // empty: all each scenario configures
+  bool quiet = false;
+  bool force = false;
+  bool figures = true;
+};
+int run_ladder(const LadderArgs& args);
+
+//! Runs `python -m MODULE DIR` (the cdpr_study package on PYTHONPATH); returns its exit status.
+int run_python_module(const std::string& module, const std::string& dir);
+
 }  // namespace cdpr::cli
 
 namespace cdpr::io {

@@ -11,13 +11,13 @@
 #include "cdpr/io/results.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
-#include "cdpr/trajectory/line_trajectory.hpp"
 #include "commands.hpp"
 
 extern char** environ;
 
 namespace cdpr::cli {
 namespace fs = std::filesystem;
+
 namespace {
 
 std::string python_interpreter() {
@@ -27,12 +27,13 @@ std::string python_interpreter() {
   return "python3";
 }
 
-//! Runs `python -m cdpr_study DIR` and returns its exit status.
-int draw_figures_and_report(const std::string& dir) {
+}  // namespace
+
+int run_python_module(const std::string& module, const std::string& dir) {
   const std::string python = python_interpreter();
   const std::string pythonpath = io::study_python_dir();
   ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
-  std::vector<std::string> args = {python, "-m", "cdpr_study", dir};
+  std::vector<std::string> args = {python, "-m", module, dir};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -43,16 +44,18 @@ int draw_figures_and_report(const std::string& dir) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+namespace {
+
 void print_summary(const std::vector<io::RunOutput>& runs) {
-  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller", "max e [mm]",
-               "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]", "rms dtau", "energy [J]",
-               "step [us]");
+  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller",
+               "max e [mm]", "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]",
+               "rms dtau", "energy [J]", "step [us]");
   for (const io::RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
     std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f %12.0f %12.0f %10.1f %10.1f%s\n",
                  r.controller.c_str(), 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
-                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate, m.max_rms_tension_rate,
-                 m.energy, m.control_time_us.median,
+                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate,
+                 m.max_rms_tension_rate, m.energy, m.control_time_us.median,
                  r.result.status == sim::SimulationStatus::completed ? "" : "  (stopped early)");
   }
 }
@@ -61,41 +64,28 @@ void print_summary(const std::vector<io::RunOutput>& runs) {
 
 int run_compare(const CompareArgs& args) {
   const io::Scenario scenario = io::load_scenario(args.scenario);
-  std::vector<std::string> names = args.controllers.empty() ? scenario.controller_names() : args.controllers;
-  if (names.empty())
-    throw InputError("controllers", "none", "at least one of pid_plus, smc, mpc", scenario.path);
-  // Refuse unknown or unconfigured names before anything runs.
-  for (const std::string& name : names) (void)io::make_controller(scenario, name);
+  const std::vector<std::string> names = io::study_controllers(scenario, args.controllers);
   if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
 
-  std::error_code ec;
-  fs::create_directories(args.out, ec);
-  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
-  // A previous study's report must not look like this one's while it runs.
-  for (const char* stale : {"report.md", "metrics.csv"}) fs::remove(fs::path(args.out) / stale, ec);
-
-  std::vector<io::RunOutput> runs;
-  bool all_complete = true;
-  for (const std::string& name : names) {
-    if (!args.quiet) std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
-    io::RunOptions options;
-    if (!args.quiet) options.on_progress = print_progress;
-    runs.push_back(io::run_scenario(scenario, name, options));
-    io::write_run((fs::path(args.out) / name).string(), runs.back());
-    if (runs.back().result.status != sim::SimulationStatus::completed) {
-      all_complete = false;
-      std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", name.c_str(),
-                   runs.back().result.stop_time, runs.back().result.message.c_str());
-    }
+  io::StudyOptions options;
+  if (!args.quiet) {
+    options.on_start = [](std::size_t i, std::size_t n, const std::string& name) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", i, n, name.c_str());
+    };
+    options.on_progress = print_progress;
   }
-  const trajectory::LineTrajectory reference(scenario.trajectory);
-  io::write_file_atomic((fs::path(args.out) / "scenario.json").string(),
-                        io::scenario_json(scenario, reference.duration()));
-  io::write_file_atomic((fs::path(args.out) / "metrics.csv").string(), io::metrics_csv(runs));
+  const std::vector<io::RunOutput> runs = io::run_study(scenario, names, args.out, options);
+  bool all_complete = true;
+  for (const io::RunOutput& run : runs) {
+    if (run.result.status == sim::SimulationStatus::completed) continue;
+    all_complete = false;
+    std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", run.controller.c_str(),
+                 run.result.stop_time, run.result.message.c_str());
+  }
   print_summary(runs);
 
   if (args.figures) {
-    const int rc = draw_figures_and_report(args.out);
+    const int rc = run_python_module("cdpr_study", args.out);
     if (rc != 0) {
       std::fprintf(stderr,
                    "cdpr: %s: the figures and report.md could not be made (python exit %d); "

@@ -4,14 +4,15 @@
 #include <exception>
 
 #include "cdpr/core/error.hpp"
-#include "cdpr/sim/simulation.hpp"
+#include "cdpr/io/controller_registry.hpp"
+#include "cdpr/sim/tick_observer.hpp"
 #include "commands.hpp"
 
 void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
   if (p.wall_seconds < 2.0) return;  // short runs would only add noise
   std::fprintf(stderr, "[cdpr] %.*s: %3.0f %% (t = %.2f of %.2f s, %.1f s wall)\n",
-               static_cast<int>(p.controller.size()), p.controller.data(), 100.0 * p.fraction, p.time,
-               p.duration, p.wall_seconds);
+               static_cast<int>(p.controller.size()), p.controller.data(), 100.0 * p.fraction,
+               p.time, p.duration, p.wall_seconds);
 }
 
 int main(int argc, char** argv) {
@@ -20,14 +21,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   InspectArgs inspect;
-  auto* cmd_inspect = app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
+  auto* cmd_inspect =
+      app.add_subcommand("inspect", "Print lengths, W, M, g and static tensions at a pose (JSON)");
   cmd_inspect->add_option("robot", inspect.robot, "robot file (YAML)")->required();
-  cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")->required()->expected(6);
+  cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")
+      ->required()
+      ->expected(6);
 
   SimulateArgs simulate;
-  auto* cmd_sim = app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
+  auto* cmd_sim =
+      app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
   cmd_sim->add_option("scenario", simulate.scenario, "scenario file (YAML)")->required();
-  cmd_sim->add_option("--controller", simulate.controller, "pid_plus | smc | mpc")->required();
+  cmd_sim
+      ->add_option("--controller", simulate.controller,
+                   "one of " + cdpr::io::controller_names_text())
+      ->required();
   cmd_sim->add_option("--out", simulate.out, "output folder")->required();
   cmd_sim->add_option("--dump-qp", simulate.dump_qp, "write every MPC QP to this JSON Lines file");
   cmd_sim->add_option("--dump-from", simulate.dump_from, "first time of the QP dump (s)");
@@ -36,14 +44,28 @@ int main(int argc, char** argv) {
   cmd_sim->add_flag("--force", simulate.force, "run even if the pre-flight check refuses the task");
 
   CompareArgs compare;
-  auto* cmd_cmp = app.add_subcommand("compare", "Run every controller of a scenario; write the study");
+  auto* cmd_cmp =
+      app.add_subcommand("compare", "Run every controller of a scenario; write the study");
   cmd_cmp->add_option("scenario", compare.scenario, "scenario file (YAML)")->required();
   cmd_cmp->add_option("--out", compare.out, "output folder")->required();
-  cmd_cmp->add_option("--controllers", compare.controllers, "subset to run (default: all configured)");
+  cmd_cmp->add_option("--controllers", compare.controllers,
+                      "subset to run (default: all configured)");
   cmd_cmp->add_flag("--quiet", compare.quiet, "no progress on stderr");
   cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
   bool no_figures = false;
   cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and the report (metrics only)");
+
+  LadderArgs ladder;
+  auto* cmd_ladder = app.add_subcommand(
+      "ladder", "Run the controllers up the ladder ideal, +delay, +noise, +winches, +model error");
+  cmd_ladder->add_option("scenarios", ladder.scenarios, "scenario files (YAML)")->required();
+  cmd_ladder->add_option("--out", ladder.out, "output folder")->required();
+  cmd_ladder->add_option("--controllers", ladder.controllers,
+                         "subset to run (default: all configured)");
+  cmd_ladder->add_flag("--quiet", ladder.quiet, "no progress on stderr");
+  cmd_ladder->add_flag("--force", ladder.force, "run even if the pre-flight check refuses a task");
+  bool ladder_no_figures = false;
+  cmd_ladder->add_flag("--no-figures", ladder_no_figures, "skip the figure and report.md");
 
   try {
     app.parse(argc, argv);
@@ -57,10 +79,12 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   compare.figures = !no_figures;
+  ladder.figures = !ladder_no_figures;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
     if (*cmd_cmp) return run_compare(compare);
+    if (*cmd_ladder) return run_ladder(ladder);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

@@ -55,11 +55,11 @@ int run_simulate(const SimulateArgs& args) {
   io::RunOptions options;
   if (!args.quiet) options.on_progress = print_progress;
   std::unique_ptr<io::QpDumpWriter> dump;
+  std::unique_ptr<io::QpDumpObserver> dump_observer;
   if (!args.dump_qp.empty()) {
     dump = std::make_unique<io::QpDumpWriter>(args.dump_qp);
-    options.on_mpc_qp = [&](double t, const qp::Problem& p, const qp::Result& r) {
-      if (t >= args.dump_from - 1e-12 && t <= args.dump_to + 1e-12) dump->write(t, p, r);
-    };
+    dump_observer = std::make_unique<io::QpDumpObserver>(*dump, args.dump_from, args.dump_to);
+    options.observers.push_back(dump_observer.get());
   }
   const io::RunOutput run = io::run_scenario(scenario, args.controller, options);
   io::write_run(args.out, run);

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-KNOWN_CONTROLLERS = ("pid_plus", "smc", "mpc")
+from .units import set_controller_labels
 
 #: The scalar metric keys of the contract, in the order of the paper's Fig. 4 and metrics.json.
 SCALAR_METRICS = (
@@ -66,6 +66,7 @@ class Scenario:
     trajectory: dict
     controllers: dict
     assumptions: list
+    controller_labels: dict = field(default_factory=dict)  # the C++ registry: name -> label
 
     @property
     def tension_min_all(self):
@@ -202,6 +203,9 @@ def load_scenario(directory):
         raise StudyInputError(path, "field 'controllers': expected an object")
     if not isinstance(assumptions, list) or not all(isinstance(a, str) for a in assumptions):
         raise StudyInputError(path, "field 'assumptions': expected a list of strings")
+    labels = raw.get("controller_labels", {})
+    if not isinstance(labels, dict) or not all(isinstance(v, str) for v in labels.values()):
+        raise StudyInputError(path, "field 'controller_labels': expected an object of strings")
 
     scenario_path = raw.get("scenario")
     scenario_path = scenario_path if isinstance(scenario_path, str) and scenario_path else ""
@@ -223,6 +227,7 @@ def load_scenario(directory):
         trajectory=trajectory,
         controllers=controllers,
         assumptions=assumptions,
+        controller_labels=labels,
     )
 
 
@@ -336,6 +341,7 @@ def load_study(directory):
     if not os.path.isdir(directory):
         raise StudyInputError(directory, "not a directory")
     scenario = load_scenario(directory)
+    set_controller_labels(scenario.controller_labels)
     metric_columns, table = load_metrics_csv(directory)
     study = Study(directory=directory, scenario=scenario, metrics_columns=metric_columns)
     for controller, row in table.items():
@@ -344,7 +350,7 @@ def load_study(directory):
                 os.path.join(directory, "metrics.csv"), f"controller '{controller}' has no folder {controller}/"
             )
         study.runs[controller] = load_run(directory, controller, row, scenario.num_cables)
-    for name in KNOWN_CONTROLLERS:
+    for name in scenario.controller_labels:
         folder = os.path.join(directory, name)
         if name not in table and os.path.isfile(os.path.join(folder, "metrics.json")):
             raise StudyInputError(

@@ -2,23 +2,35 @@
 
 import math
 
-#: One colour per controller, everywhere (Okabe-Ito palette: distinguishable with colour blindness).
-CONTROLLER_COLOURS = {"pid_plus": "#0072B2", "smc": "#D55E00", "mpc": "#009E73"}
-_FALLBACK_COLOURS = ("#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
+#: One colour per controller, everywhere (Okabe-Ito palette: distinguishable with colour blindness),
+#: given in the order of the C++ controller registry.
+_PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
 
-CONTROLLER_LABELS = {"pid_plus": "PID+", "smc": "SMC", "mpc": "MPC"}
+#: name -> label, in the registry's order: what scenario.json's "controller_labels" says (the C++
+#: registry is the one list of controllers; this module lists none).
+_LABELS = {}
+
+
+def set_controller_labels(labels):
+    """Takes the registry from a study's scenario.json ({name: label}, in registry order)."""
+    _LABELS.clear()
+    _LABELS.update(labels)
 
 
 def controller_label(name):
-    return CONTROLLER_LABELS.get(name, name)
+    return _LABELS.get(name, name)
 
 
 def controller_colour(name, order):
-    """`order` is the list of controllers of the study, to give unknown ones a stable colour."""
-    if name in CONTROLLER_COLOURS:
-        return CONTROLLER_COLOURS[name]
-    unknown = [c for c in order if c not in CONTROLLER_COLOURS]
-    return _FALLBACK_COLOURS[unknown.index(name) % len(_FALLBACK_COLOURS)] if name in unknown else "#777777"
+    """Registry controllers keep their colour in every study; `order` (the study's controllers)
+    gives a stable colour to any other name."""
+    known = list(_LABELS)
+    if name in known:
+        return _PALETTE[known.index(name) % len(_PALETTE)]
+    unknown = [c for c in order if c not in known]
+    if name not in unknown:
+        return "#777777"
+    return _PALETTE[(len(known) + unknown.index(name)) % len(_PALETTE)]
 
 
 #: metric key -> (SI unit, display unit, factor from SI to display, description)

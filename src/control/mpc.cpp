@@ -299,6 +299,7 @@ void MpcController::step(double t, const PlatformState& state,
   s.set_previous(s.applied);
 }
 
+double MpcController::control_period() const { return impl_->dt; }
 const qp::Problem& MpcController::last_problem() const { return impl_->problem; }
 const qp::Result& MpcController::last_result() const { return impl_->result; }
 const VectorX& MpcController::last_tensions() const { return impl_->applied; }

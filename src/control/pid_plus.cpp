@@ -43,11 +43,13 @@ PidPlusController::PidPlusController(std::shared_ptr<const model::RobotModel> mo
                         format_number(period_));
 }
 
-void PidPlusController::reset(double /*t0*/, const PlatformState& /*state*/,
+void PidPlusController::reset(double /*t0*/, const PlatformState& state,
                               const trajectory::Trajectory& /*reference*/) {
   const int m = model_->num_cables();
   cables_ = model::make_cable_state(*model_);
   cables_ref_ = model::make_cable_state(*model_);
+  model::compute_cable_state(*model_, state.pose, cables_);
+  home_lengths_ = cables_.lengths;
   error_ = VectorX::Zero(m);
   error_rate_ = VectorX::Zero(m);
   error_integral_ = VectorX::Zero(m);
@@ -72,8 +74,15 @@ void PidPlusController::step(double t, const PlatformState& state,
   model::compute_dynamics(model, state.pose, state.twist, dynamics_);
 
   // Joint-space errors, e_j = l − l_d (see the sign note in the header).
-  error_ = cables_.lengths - cables_ref_.lengths;
-  model::cable_length_rates(cables_, state.twist, rates_);
+  const bool encoders = state.cable_length_changes.size() == model.num_cables() &&
+                        state.cable_length_change_rates.size() == model.num_cables();
+  if (encoders) {
+    error_ = home_lengths_ + state.cable_length_changes - cables_ref_.lengths;
+    rates_ = state.cable_length_change_rates;
+  } else {
+    error_ = cables_.lengths - cables_ref_.lengths;
+    model::cable_length_rates(cables_, state.twist, rates_);
+  }
   model::cable_length_rates(cables_ref_, desired.velocity, rates_ref_);
   error_rate_ = rates_ - rates_ref_;
 

@@ -24,10 +24,11 @@ double saturate(double s, double width) {
 }  // namespace
 
 SlidingModeController::SlidingModeController(std::shared_ptr<const model::RobotModel> model,
-                                             SlidingModeGains gains,
+                                             SlidingModeGains gains, double control_period,
                                              tension::TensionSettings tension_settings)
     : model_(std::move(model)),
       gains_(gains),
+      period_(control_period),
       distributor_(checked(model_), std::move(tension_settings)) {
   const bool finite = gains_.ce.allFinite() && gains_.cd.allFinite() && gains_.q.allFinite() &&
                       gains_.k.allFinite() && std::isfinite(gains_.boundary_translation) &&
@@ -37,6 +38,9 @@ SlidingModeController::SlidingModeController(std::shared_ptr<const model::RobotM
                             gains_.boundary_translation >= 0.0 && gains_.boundary_rotation >= 0.0;
   if (!finite || !non_negative)
     throw ArgumentError("SlidingModeController: gains and boundary widths must be finite and >= 0");
+  if (!(period_ > 0.0) || !std::isfinite(period_))
+    throw ArgumentError("SlidingModeController: control_period must be positive, got " +
+                        format_number(period_));
 }
 
 void SlidingModeController::reset(double /*t0*/, const PlatformState& /*state*/,

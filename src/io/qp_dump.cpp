@@ -87,4 +87,12 @@ void QpDumpWriter::close() {
   }
 }
 
+void QpDumpObserver::on_tick(const sim::Tick& tick) {
+  const qp::Problem* problem = tick.controller->last_qp_problem();
+  const qp::Result* result = tick.controller->last_qp_result();
+  if (problem == nullptr || result == nullptr) return;
+  if (tick.time >= from_ - 1e-12 && tick.time <= to_ + 1e-12)
+    writer_.write(tick.time, *problem, *result);
+}
+
 }  // namespace cdpr::io

@@ -53,8 +53,12 @@ std::string timeseries_csv(const sim::Record& record) {
   out.reserve(record.size() * static_cast<std::size_t>(40 + 2 * m) * 12 + 512);
   out += "t,x,y,z,roll,pitch,yaw,x_ref,y_ref,z_ref,roll_ref,pitch_ref,yaw_ref,e_trans,e_rot";
   for (int i = 1; i <= m; ++i) out += ",tension_" + std::to_string(i);
-  out +=
-      ",tension_case,wrench_error,qp_status,qp_iterations,kkt_residual,clipped,control_time_us\n";
+  out += ",tension_case,wrench_error,qp_status,qp_iterations,kkt_residual,clipped,control_time_us";
+  // An elastic plant: the tension each cable exerts on the platform (the contract's Part 2).
+  const bool cable_tensions = record.has_cable_tensions;
+  if (cable_tensions)
+    for (int i = 1; i <= m; ++i) out += ",cable_tension_" + std::to_string(i);
+  out += '\n';
   for (std::size_t k = 0; k < record.size(); ++k) {
     append_number(out, record.time[k]);
     for (int j = 0; j < 6; ++j) out += ',', append_number(out, record.pose[k][j]);
@@ -72,6 +76,8 @@ std::string timeseries_csv(const sim::Record& record) {
     out += ',', append_number(out, d.kkt_residual);
     out += d.clipped ? ",1" : ",0";
     out += ',', append_number(out, record.control_time_us[k]);
+    if (cable_tensions)
+      for (int i = 0; i < m; ++i) out += ',', append_number(out, record.cable_tensions[k][i]);
     out += '\n';
   }
   return out;
@@ -90,6 +96,10 @@ std::string metrics_json(const sim::Metrics& m, const sim::SimulationResult& res
   j["max_tension_rate"] = m.max_tension_rate;
   j["max_rms_tension_rate"] = m.max_rms_tension_rate;
   j["energy"] = m.energy;
+  if (m.has_cable_tensions) {
+    j["max_cable_tension"] = m.max_cable_tension;
+    j["min_cable_tension"] = m.min_cable_tension;
+  }
   j["control_time_us"] = {{"median", m.control_time_us.median},
                           {"p99", m.control_time_us.p99},
                           {"max", m.control_time_us.max}};

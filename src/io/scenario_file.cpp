@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "cdpr/io/robot_file.hpp"
+#include "plant_file.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -225,7 +226,7 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
                      1);
   check_keys(root,
              {"robot", "control_period", "trajectory", "disturbances", "controllers",
-              "tension_distribution"},
+              "tension_distribution", "plant"},
              "", file);
   Scenario sc;
   sc.path = file;
@@ -262,6 +263,8 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
 
   // Loaded before the controllers: the PID+ gains need the number of cables m.
   sc.robot = std::make_shared<const model::RobotModel>(load_robot(sc.robot_path));
+  if (const YAML::Node p = optional(root, "plant"); p.IsDefined())
+    sc.plant = read_plant(p, file, base_dir, *sc.robot, sc.plant_robot_path);
 
   if (const YAML::Node c = optional(root, "controllers"); c.IsDefined()) {
     check_keys(c, {"pid_plus", "smc", "mpc"}, "controllers", file);
@@ -285,14 +288,6 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
 }
 
 }  // namespace
-
-std::vector<std::string> Scenario::controller_names() const {
-  std::vector<std::string> names;
-  if (pid_plus) names.emplace_back("pid_plus");
-  if (smc) names.emplace_back("smc");
-  if (mpc) names.emplace_back("mpc");
-  return names;
-}
 
 Scenario load_scenario(const std::string& path) {
   const std::string text = read_text_file(path, "scenario file (YAML)");

@@ -3,54 +3,31 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "cdpr/control/mpc.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/results.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
 namespace cdpr::io {
 namespace fs = std::filesystem;
 
-namespace {
-
-//! Forwards to the MPC and hands each step's QP to a callback (for the QP dump).
-class ObservedMpc final : public control::Controller {
- public:
-  ObservedMpc(control::MpcController& mpc,
-              const std::function<void(double, const qp::Problem&, const qp::Result&)>& callback)
-      : mpc_(mpc), callback_(callback) {}
-  std::string_view name() const override { return mpc_.name(); }
-  void reset(double t0, const control::PlatformState& state,
-             const trajectory::Trajectory& reference) override {
-    mpc_.reset(t0, state, reference);
-  }
-  void step(double t, const control::PlatformState& state, const trajectory::Trajectory& reference,
-            VectorX& tensions, control::ControlDiagnostics& diagnostics) override {
-    mpc_.step(t, state, reference, tensions, diagnostics);
-    callback_(t, mpc_.last_problem(), mpc_.last_result());
-  }
-
- private:
-  control::MpcController& mpc_;
-  const std::function<void(double, const qp::Problem&, const qp::Result&)>& callback_;
-};
-
-}  // namespace
-
 RunOutput run_scenario(const Scenario& scenario, const std::string& controller_name,
                        const RunOptions& options) {
   std::unique_ptr<control::Controller> controller = make_controller(scenario, controller_name);
   const trajectory::LineTrajectory reference(scenario.trajectory);
-  sim::SimulationConfig config = scenario.simulation;
-  config.on_progress = options.on_progress;
+  const sim::SimulationConfig& config = scenario.simulation;
+  std::vector<sim::TickObserver*> observers = options.observers;
+  sim::ProgressObserver progress(options.on_progress);
+  if (options.on_progress) observers.push_back(&progress);
   RunOutput out;
   out.controller = controller_name;
-  auto* mpc = dynamic_cast<control::MpcController*>(controller.get());
-  if (options.on_mpc_qp && mpc != nullptr) {
-    ObservedMpc observed(*mpc, options.on_mpc_qp);
-    out.result = sim::simulate(*scenario.robot, reference, observed, config);
+  if (scenario.plant) {
+    sim::RobotAsBuilt robot(*scenario.plant, scenario.robot, config.control_period);
+    out.result = sim::simulate(robot.loop(), reference, *controller, config, observers);
+    out.plant_substeps = robot.loop().plant->substeps_for(config.control_period, config.substeps);
   } else {
-    out.result = sim::simulate(*scenario.robot, reference, *controller, config);
+    out.result = sim::simulate(*scenario.robot, reference, *controller, config, observers);
+    out.plant_substeps = config.substeps;
   }
   out.metrics = sim::compute_metrics(out.result.record, config.control_period);
   return out;
@@ -91,6 +68,61 @@ namespace {
 std::vector<double> to_list(const Eigen::Ref<const VectorX>& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
+}  // namespace
+
+namespace {
+
+nlohmann::ordered_json plant_json(const Scenario& s) {
+  const sim::PlantSettings& p = *s.plant;
+  nlohmann::ordered_json j;
+  j["robot"] = s.plant_robot_path.empty() ? nlohmann::ordered_json(nullptr)
+                                          : nlohmann::ordered_json(s.plant_robot_path);
+  if (p.perturb)
+    j["perturb"] = {{"mass_scale", p.perturb->mass_scale},
+                    {"com_shift", to_list(p.perturb->com_shift)},
+                    {"inertia_scale", p.perturb->inertia_scale},
+                    {"anchor_noise", p.perturb->anchor_noise}};
+  if (p.cables)
+    j["cables"] = {{"stiffness", to_list(p.cables->stiffness)}, {"damping", p.cables->damping}};
+  if (p.winches)
+    j["winches"] = {{"drum_radius", p.winches->drum_radius},
+                    {"inertia", p.winches->inertia},
+                    {"viscous_friction", p.winches->viscous_friction},
+                    {"coulomb_friction", p.winches->coulomb_friction},
+                    {"max_torque", p.winches->max_torque}};
+  if (p.sensing)
+    j["sensing"] = {{"position_noise", p.sensing->position_noise},
+                    {"orientation_noise", p.sensing->orientation_noise},
+                    {"velocity_cutoff", p.sensing->velocity_cutoff}};
+  j["delay_steps"] = p.delay_steps;
+  j["seed"] = p.seed;
+  return j;
+}
+
+nlohmann::ordered_json plant_assumptions(const Scenario& s) {
+  const sim::PlantSettings& p = *s.plant;
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  if (p.cables)
+    a.push_back(
+        "Plant: eq. (1) on elastic unilateral cables (EA/l0 springs) wound by winches "
+        "driven in torque (u = r*tau_cmd, saturated); RK4 with sub-steps from the "
+        "fastest cable mode.");
+  else
+    a.push_back("Plant: eq. (1) with massless inextensible cables, RK4 with " +
+                std::to_string(s.simulation.substeps) + " sub-steps per control period.");
+  a.push_back(p.robot || p.perturb
+                  ? "The true robot differs from the controllers' model (plant.robot, "
+                    "plant.perturb)."
+                  : "The controllers' model is the true robot.");
+  a.push_back(p.sensing ? "The pose is measured with white noise; velocities are filtered "
+                          "differences of the measured poses."
+                        : "The state is measured exactly.");
+  a.push_back("Delay between a measurement and its tension: " + std::to_string(p.delay_steps) +
+              " control periods.");
+  a.push_back("Errors are of the true pose: e_trans = |p_ref - p|, e_rot = angle of R_ref R^T.");
+  return a;
+}
+
 }  // namespace
 
 std::string scenario_json(const Scenario& s, double trajectory_duration) {
@@ -139,6 +171,16 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"max_tension_rate", s.mpc->max_tension_rate}};
   j["controllers"] = c;
   j["tension_distribution"] = {{"wrench_weights", to_list(s.tension.wrench_weights)}};
+  // The one controller list (the Python report reads names and labels from here).
+  nlohmann::ordered_json labels = nlohmann::ordered_json::object();
+  for (const ControllerEntry& e : controller_registry())
+    labels[std::string(e.name)] = std::string(e.label);
+  j["controller_labels"] = labels;
+  if (s.plant) {
+    j["plant"] = plant_json(s);
+    j["assumptions"] = plant_assumptions(s);
+    return j.dump(2) + "\n";
+  }
   j["assumptions"] = {
       "Plant: eq. (1) with massless inextensible cables, RK4 with " +
           std::to_string(s.simulation.substeps) +
@@ -149,6 +191,40 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
       "Errors: e_trans = |p_ref - p|, e_rot = angle of R_ref R^T.",
   };
   return j.dump(2) + "\n";
+}
+
+std::vector<std::string> study_controllers(const Scenario& scenario,
+                                           const std::vector<std::string>& requested) {
+  std::vector<std::string> names = requested.empty() ? scenario.controller_names() : requested;
+  if (names.empty())
+    throw InputError("controllers", "none", "at least one of " + controller_names_text(),
+                     scenario.path);
+  // Refuse unknown or unconfigured names before anything runs.
+  for (const std::string& name : names) (void)make_controller(scenario, name);
+  return names;
+}
+
+std::vector<RunOutput> run_study(const Scenario& scenario, const std::vector<std::string>& names,
+                                 const std::string& out_dir, const StudyOptions& options) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error(out_dir + ": cannot create the output folder (" + ec.message() + ")");
+  // A previous study's report must not look like this one's while it runs.
+  for (const char* stale : {"report.md", "metrics.csv"}) fs::remove(fs::path(out_dir) / stale, ec);
+  std::vector<RunOutput> runs;
+  runs.reserve(names.size());
+  for (const std::string& name : names) {
+    if (options.on_start) options.on_start(runs.size() + 1, names.size(), name);
+    RunOptions run_options;
+    run_options.on_progress = options.on_progress;
+    runs.push_back(run_scenario(scenario, name, run_options));
+    write_run((fs::path(out_dir) / name).string(), runs.back());
+  }
+  const trajectory::LineTrajectory reference(scenario.trajectory);
+  write_file_atomic((fs::path(out_dir) / "scenario.json").string(),
+                    scenario_json(scenario, reference.duration()));
+  write_file_atomic((fs::path(out_dir) / "metrics.csv").string(), metrics_csv(runs));
+  return runs;
 }
 
 std::string study_python_dir() {

@@ -19,6 +19,7 @@ void Record::reserve(std::size_t n) {
   length_rates.reserve(n);
   diagnostics.reserve(n);
   control_time_us.reserve(n);
+  if (has_cable_tensions) cable_tensions.reserve(n);
 }
 
 void Record::resize(std::size_t n) {
@@ -33,7 +34,24 @@ void Record::resize(std::size_t n) {
   length_rates.resize(n, zero);
   diagnostics.resize(n);
   control_time_us.resize(n, 0.0);
+  if (has_cable_tensions) cable_tensions.resize(n, zero);
 }
+
+namespace {
+
+// Kept apart from the contract's metrics: only an elastic plant records cable tensions.
+void add_cable_tension_extremes(const Record& record, Metrics& metrics) {
+  if (!record.has_cable_tensions || record.cable_tensions.empty()) return;
+  metrics.has_cable_tensions = true;
+  metrics.max_cable_tension = -std::numeric_limits<double>::infinity();
+  metrics.min_cable_tension = std::numeric_limits<double>::infinity();
+  for (const VectorX& t : record.cable_tensions) {
+    metrics.max_cable_tension = std::max(metrics.max_cable_tension, t.maxCoeff());
+    metrics.min_cable_tension = std::min(metrics.min_cable_tension, t.minCoeff());
+  }
+}
+
+}  // namespace
 
 TimeStatistics time_statistics(std::vector<double> samples_us) {
   TimeStatistics stats;
@@ -97,6 +115,7 @@ Metrics compute_metrics(const Record& record, double control_period) {
   if (n >= 2)
     metrics.max_rms_tension_rate = std::sqrt(sum_rate2.maxCoeff() / static_cast<double>(n - 1));
   metrics.control_time_us = time_statistics(record.control_time_us);
+  add_cable_tension_extremes(record, metrics);
   return metrics;
 }
 

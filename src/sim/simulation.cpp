@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "cdpr/core/error.hpp"
-#include "cdpr/model/kinematics.hpp"
-#include "cdpr/sim/plant.hpp"
-#include "cdpr/trajectory/line_trajectory.hpp"
+#include "cdpr/sim/delay_line.hpp"
+#include "cdpr/sim/recorder.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 
 namespace cdpr::sim {
 
@@ -21,16 +21,9 @@ std::string_view to_string(SimulationStatus status) {
   return "unknown";
 }
 
-Vector6 disturbance_at(const std::vector<Disturbance>& disturbances, double t) {
-  Vector6 wrench = Vector6::Zero();
-  for (const Disturbance& d : disturbances)
-    if (t >= d.start && t < d.start + d.duration) wrench += d.wrench;
-  return wrench;
-}
-
 namespace {
 
-void validate(const SimulationConfig& config) {
+void validate(const SimulationConfig& config, const control::Controller& controller, int delay) {
   if (!(config.control_period > 0.0) || !std::isfinite(config.control_period))
     throw ArgumentError(
         "simulate: control_period must be a positive finite number of seconds, got " +
@@ -49,42 +42,63 @@ void validate(const SimulationConfig& config) {
       throw ArgumentError("simulate: disturbances[" + std::to_string(i) +
                           "] needs a finite start, a finite duration >= 0 and a finite wrench");
   }
+  if (delay < 0)
+    throw ArgumentError("simulate: delay_steps must be >= 0, got " + std::to_string(delay));
+  // A discrete law (PID+'s integral, the MPC's prediction) is wrong at another period.
+  const double designed = controller.control_period();
+  if (!(std::abs(designed - config.control_period) <= 1e-12 * config.control_period))
+    throw ArgumentError("simulate: controller " + std::string(controller.name()) +
+                        " was built for a control period of " + format_number(designed) +
+                        " s, the loop runs at " + format_number(config.control_period) + " s");
 }
 
 }  // namespace
 
-SimulationResult simulate(const model::RobotModel& model, const trajectory::Trajectory& reference,
-                          control::Controller& controller, const SimulationConfig& config) {
-  validate(config);
+SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
+                          control::Controller& controller, const SimulationConfig& config,
+                          std::span<TickObserver* const> observers) {
+  if (loop.plant == nullptr || loop.actuator == nullptr || loop.sensor == nullptr)
+    throw ArgumentError("simulate: the loop needs a plant, an actuator and a sensor");
+  validate(config, controller, loop.delay_steps);
+  Plant& plant = *loop.plant;
   const double period = config.control_period;
   const double duration = config.duration < 0.0 ? reference.duration() : config.duration;
   const long long last_sample = std::llround(duration / period);  // K
   const auto num_samples = static_cast<std::size_t>(last_sample + 1);
-  const int m = model.num_cables();
+  const int m = plant.model().num_cables();
 
   SimulationResult result;
   Record& record = result.record;
   record.num_cables = m;
-  record.resize(num_samples);  // every buffer allocated here, filled in place below
-
   // Start at rest at the reference's t = 0 pose.
   const trajectory::TrajectorySample start = reference.sample(0.0);
-  Plant plant(model);
   plant.set_state({start.pose.head<3>(), start.rotation}, TwistVector::Zero());
+  record.has_cable_tensions = plant.cable_tensions().size() == m;
+  record.resize(num_samples);  // every buffer allocated here, filled in place below
+  Recorder recorder(record, plant.model());
 
-  model::CableState cables = model::make_cable_state(model);
   VectorX tensions = VectorX::Zero(m);
+  VectorX input = VectorX::Zero(m);
   control::ControlDiagnostics diagnostics;
-  {
-    const control::PlatformState state0 = control::make_state(plant.pose(), plant.twist());
-    controller.reset(0.0, state0, reference);
-  }
+  control::PlatformState measured;
+  loop.sensor->reset(0.0, plant, measured);
+  DelayLine delay(loop.delay_steps);
+  delay.reset(measured);
+  controller.reset(0.0, measured, reference);
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point wall_start = Clock::now();
-  int next_progress_decile = 1;
 
-  std::size_t recorded = 0;
+  Tick tick;
+  tick.last_index = last_sample;
+  tick.duration = duration;
+  tick.controller = &controller;
+  tick.plant = &plant;
+  tick.command = &tensions;
+  tick.diagnostics = &diagnostics;
+  PoseVector true_pose;
+  tick.true_pose = &true_pose;
+
   for (long long k = 0; k <= last_sample; ++k) {
     const double t = static_cast<double>(k) * period;
     if (!plant.state_is_finite()) {
@@ -94,7 +108,8 @@ SimulationResult simulate(const model::RobotModel& model, const trajectory::Traj
       result.message = os.str();
       break;
     }
-    const control::PlatformState state = control::make_state(plant.pose(), plant.twist());
+    if (k > 0) loop.sensor->measure(t, plant, measured);
+    const control::PlatformState& state = delay.push(measured);
     const trajectory::TrajectorySample ref = reference.sample(t);
 
     diagnostics = control::ControlDiagnostics{};
@@ -106,37 +121,38 @@ SimulationResult simulate(const model::RobotModel& model, const trajectory::Traj
                           std::to_string(tensions.size()) + " tensions for " + std::to_string(m) +
                           " cables");
 
-    const auto i = static_cast<std::size_t>(k);
-    record.time[i] = t;
-    record.pose[i] = state.pose_vector;
-    record.pose_ref[i] = ref.pose;
-    record.twist[i] = state.twist;
-    record.error_translation[i] = (ref.pose.head<3>() - state.pose.position_world).norm();
-    record.error_rotation[i] = rotation_angle(ref.rotation * state.pose.rotation.transpose());
-    record.tensions[i] = tensions;
-    model::compute_cable_state(model, state.pose, cables);
-    model::cable_length_rates(cables, state.twist, record.length_rates[i]);
-    record.diagnostics[i] = diagnostics;
-    record.control_time_us[i] = std::chrono::duration<double, std::micro>(after - before).count();
-    recorded = i + 1;
+    // Errors are of the true pose, whatever the controller measured.
+    const model::PlatformPose& truth = plant.pose();
+    true_pose = truth.to_vector();
+    tick.index = k;
+    tick.time = t;
+    tick.measurement = &state;
+    tick.reference = &ref;
+    tick.error_translation = (ref.pose.head<3>() - truth.position_world).norm();
+    tick.error_rotation = rotation_angle(ref.rotation * truth.rotation.transpose());
+    tick.control_time_us = std::chrono::duration<double, std::micro>(after - before).count();
+    tick.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    recorder.on_tick(tick);
+    for (TickObserver* observer : observers) observer->on_tick(tick);
     result.stop_time = t;
 
     // Divergence guard on the recorded sample (the record shows the offending error).
-    if (!(record.error_translation[i] <= config.divergence_translation) ||
-        !(record.error_rotation[i] <= config.divergence_rotation)) {
+    if (!(tick.error_translation <= config.divergence_translation) ||
+        !(tick.error_rotation <= config.divergence_rotation)) {
       result.status = SimulationStatus::diverged;
       std::ostringstream os;
       os << "diverged at t = " << format_number(t) << " s: translation error "
-         << format_number(record.error_translation[i]) << " m (bound "
+         << format_number(tick.error_translation) << " m (bound "
          << format_number(config.divergence_translation) << "), rotation error "
-         << format_number(record.error_rotation[i]) << " rad (bound "
+         << format_number(tick.error_rotation) << " rad (bound "
          << format_number(config.divergence_rotation) << ")";
       result.message = os.str();
       break;
     }
     if (k == last_sample) break;  // no plant step after the last sample
+    loop.actuator->apply(tensions, input);
     try {
-      plant.advance(t, period, config.substeps, tensions, config.disturbances);
+      plant.advance(t, period, config.substeps, input, config.disturbances);
     } catch (const ArgumentError& e) {
       // The kinematics refuse a pose where an attachment point reached its drawing point: the
       // platform has run into the frame, which is a divergence of the loop, not a caller's error.
@@ -145,23 +161,19 @@ SimulationResult simulate(const model::RobotModel& model, const trajectory::Traj
                        format_number(t) + " s: " + e.what();
       break;
     }
-
-    if (config.on_progress && last_sample > 0) {
-      const long long decile_sample = (last_sample * next_progress_decile) / 10;
-      if (k + 1 >= decile_sample && next_progress_decile <= 10) {
-        SimulationProgress progress;
-        progress.controller = controller.name();
-        progress.fraction = 0.1 * next_progress_decile;
-        progress.time = t + period;
-        progress.duration = duration;
-        progress.wall_seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-        config.on_progress(progress);
-        ++next_progress_decile;
-      }
-    }
   }
-  record.resize(recorded);
+  record.resize(recorder.recorded());
   return result;
+}
+
+SimulationResult simulate(const model::RobotModel& model, const trajectory::Trajectory& reference,
+                          control::Controller& controller, const SimulationConfig& config,
+                          std::span<TickObserver* const> observers) {
+  RigidPlant plant(model);
+  IdealActuator actuator;
+  ExactSensor sensor;
+  Loop loop{&plant, &actuator, &sensor, 0};
+  return simulate(loop, reference, controller, config, observers);
 }
 
 }  // namespace cdpr::sim

@@ -29,6 +29,7 @@ class CheckedMpc final : public Controller {
   CheckedMpc(MpcController& mpc, double check_from, double check_to)
       : mpc_(mpc), from_(check_from), to_(check_to), dense_(160, 160, 0) {}
   std::string_view name() const override { return mpc_.name(); }
+  double control_period() const override { return mpc_.control_period(); }
   void reset(double t0, const PlatformState& s, const trajectory::Trajectory& r) override {
     mpc_.reset(t0, s, r);
     step_ = 0;

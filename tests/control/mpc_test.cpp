@@ -271,6 +271,7 @@ class TimedMpc final : public Controller {
  public:
   explicit TimedMpc(MpcController& mpc) : mpc_(mpc) {}
   std::string_view name() const override { return mpc_.name(); }
+  double control_period() const override { return mpc_.control_period(); }
   void reset(double t0, const PlatformState& s, const trajectory::Trajectory& r) override {
     mpc_.reset(t0, s, r);
     startup = mpc_.previous_tensions();

@@ -47,7 +47,7 @@ StepOutput one_step(SlidingModeController& controller, const trajectory::Traject
 TEST(SlidingMode, OnTheReferenceTheWrenchIsTheComputedTorqueFeedForward) {
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
-  SlidingModeController controller(model, test::paper_smc_gains());
+  SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   const double t = 1.3;
   const trajectory::TrajectorySample desired = reference.sample(t);
   const model::PlatformPose pose{desired.pose.head<3>(), desired.rotation};
@@ -67,7 +67,7 @@ TEST(SlidingMode, SurfaceUsesTheRotationVectorOfRdRt) {
   // an error far outside the small-angle range, and at rest s = e.
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference = static_reference();
-  SlidingModeController controller(model, test::paper_smc_gains());
+  SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   const Vector3 phi0(0.3, -0.5, 0.8);
   const Vector3 dp(1e-3, -2e-3, 3e-3);
@@ -86,7 +86,7 @@ TEST(SlidingMode, WrenchTermsInsideAndOutsideTheBoundaryLayer) {
   gains.cd << 30, 31, 32, 33, 34, 35;
   gains.q << 40, 41, 42, 43, 44, 45;
   gains.k << 0.1, 0.2, 0.3, 0.4, 0.5, 0.6;
-  SlidingModeController controller(model, gains);
+  SlidingModeController controller(model, gains, 1e-3);
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   model::DynamicsTerms terms;
 
@@ -128,8 +128,8 @@ TEST(SlidingMode, WrenchTermsInsideAndOutsideTheBoundaryLayer) {
 TEST(SlidingMode, RejectsNegativeGains) {
   SlidingModeGains gains = test::paper_smc_gains();
   gains.boundary_rotation = -1.0;
-  EXPECT_THROW(SlidingModeController(test::hephaestus_standin(), gains), ArgumentError);
-  EXPECT_THROW(SlidingModeController(nullptr, test::paper_smc_gains()), ArgumentError);
+  EXPECT_THROW(SlidingModeController(test::hephaestus_standin(), gains, 1e-3), ArgumentError);
+  EXPECT_THROW(SlidingModeController(nullptr, test::paper_smc_gains(), 1e-3), ArgumentError);
 }
 
 TEST(SlidingMode, AnInitialPushDecays) {
@@ -137,7 +137,7 @@ TEST(SlidingMode, AnInitialPushDecays) {
   // is ≈ −1.15 s⁻¹, so 6 s leave ≈ 0.1 % of the push; translation (K/Δ_t = 333 s⁻²) is faster.
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference = static_reference(6.0);
-  SlidingModeController controller(model, test::paper_smc_gains());
+  SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   const model::PlatformPose rest = model::PlatformPose::from_vector(test::paper_trajectory().start);
   Vector6 delta;
   delta << 5e-3, -3e-3, 4e-3, 3e-3, -2e-3, 4e-3;
@@ -158,7 +158,7 @@ TEST(SlidingMode, AnInitialPushDecays) {
 TEST(SlidingMode, PaperScenarioTracksAndRejectsTheGust) {
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
-  SlidingModeController controller(model, test::paper_smc_gains());
+  SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   const sim::SimulationConfig config = test::paper_simulation();
   const sim::SimulationResult result = sim::simulate(*model, reference, controller, config);
   ASSERT_EQ(result.status, sim::SimulationStatus::completed) << result.message;

@@ -188,6 +188,7 @@ def write_study(root, specs, scenario_overrides=None, complete=None):
             "mpc": {"horizon": 20, "weight_pose": 6.0e9, "max_tension_rate": RATE_CAP},
         },
         "assumptions": ["control period 2 ms (synthetic test data)", "the wrench lasts 0.1 s"],
+        "controller_labels": {"pid_plus": "PID+", "smc": "SMC", "mpc": "MPC"},
     }
     scenario["controllers"] = {k: v for k, v in scenario["controllers"].items() if k in specs}
     scenario.update(scenario_overrides or {})

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <cstdlib>
 
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 #include "sim/paper_setup.hpp"
 
 namespace {
@@ -45,7 +45,7 @@ TEST(Allocation, CountingWorks) {
 
 TEST(Allocation, PlantAdvanceAllocatesNothing) {
   const auto model = test::hephaestus_standin();
-  Plant plant(*model);
+  RigidPlant plant(*model);
   plant.set_state(model::PlatformPose::from_vector(test::paper_trajectory().start),
                   TwistVector::Zero());
   const VectorX tensions = VectorX::Constant(8, 1500.0);
@@ -89,7 +89,8 @@ TEST(Allocation, PidPlusStepAllocatesNothing) {
 }
 
 TEST(Allocation, SlidingModeStepAllocatesNothing) {
-  control::SlidingModeController controller(test::hephaestus_standin(), test::paper_smc_gains());
+  control::SlidingModeController controller(test::hephaestus_standin(), test::paper_smc_gains(),
+                                            1e-3);
   expect_steps_allocate_nothing(controller);
 }
 
@@ -97,7 +98,7 @@ TEST(Allocation, SimulateAllocatesOnlyInItsSetup) {
   // The allocations of a run do not grow with its length.
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
-  control::SlidingModeController controller(model, test::paper_smc_gains());
+  control::SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   auto run = [&](double duration) {
     SimulationConfig config = test::paper_simulation();
     config.duration = duration;

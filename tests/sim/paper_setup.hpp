@@ -8,7 +8,7 @@
 #include "cdpr/control/sliding_mode.hpp"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/model/robot_model.hpp"
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "support/standin.hpp"
@@ -57,7 +57,7 @@ inline LoopErrors run_loop_from(const model::RobotModel& model, control::Control
                                 const trajectory::Trajectory& reference,
                                 const model::PlatformPose& pose0, const TwistVector& twist0,
                                 double duration, double period = 1e-3) {
-  sim::Plant plant(model);
+  sim::RigidPlant plant(model);
   plant.set_state(pose0, twist0);
   controller.reset(0.0, control::make_state(pose0, twist0), reference);
   VectorX tensions = VectorX::Zero(model.num_cables());

@@ -72,7 +72,7 @@ TEST(PaperSetup, ARunFromTheFilesEqualsTheRunFromTheCode) {
       from_code =
           std::make_unique<control::PidPlusController>(robot, paper_pid_plus_gains(8), 1e-3);
     else
-      from_code = std::make_unique<control::SlidingModeController>(robot, paper_smc_gains());
+      from_code = std::make_unique<control::SlidingModeController>(robot, paper_smc_gains(), 1e-3);
     sim::SimulationConfig code_config = paper_simulation();
     code_config.duration = 2.5;
     const sim::SimulationResult b = sim::simulate(*robot, reference_code, *from_code, code_config);

@@ -27,6 +27,7 @@ class HoldController final : public control::Controller {
   explicit HoldController(std::shared_ptr<const model::RobotModel> model)
       : model_(std::move(model)) {}
   std::string_view name() const override { return "hold"; }
+  double control_period() const override { return period; }
   void reset(double t0, const control::PlatformState& state,
              const trajectory::Trajectory&) override {
     ++resets;
@@ -51,6 +52,7 @@ class HoldController final : public control::Controller {
   PoseVector reset_pose = PoseVector::Zero();
   std::vector<double> times;
   double scale = 1.0;
+  double period = 1e-3;  //!< s, what control_period() declares
   const VectorX& hold() const { return hold_; }
 
  private:
@@ -63,6 +65,7 @@ class ConstantController final : public control::Controller {
  public:
   explicit ConstantController(VectorX tensions) : tensions_(std::move(tensions)) {}
   std::string_view name() const override { return "constant"; }
+  double control_period() const override { return 1e-3; }
   void reset(double, const control::PlatformState&, const trajectory::Trajectory&) override {}
   void step(double, const control::PlatformState&, const trajectory::Trajectory&, VectorX& tensions,
             control::ControlDiagnostics&) override {
@@ -101,6 +104,7 @@ TEST(Simulate, SamplesEveryPeriodFromZeroToTheRoundedDuration) {
   const trajectory::LineTrajectory reference = hold_trajectory(0.5);
   HoldController controller(model);
   SimulationConfig config;
+  controller.period = 2e-3;
   config.control_period = 2e-3;
   config.duration = 0.0219;  // K = round(10.95) = 11
   const SimulationResult result = simulate(*model, reference, controller, config);

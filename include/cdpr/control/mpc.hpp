@@ -53,6 +53,9 @@ class MpcController final : public Controller {
                 double control_period);
   ~MpcController() override;
   std::string_view name() const override { return "mpc"; }
+  double control_period() const override;
+  const qp::Problem* last_qp_problem() const override { return &last_problem(); }
+  const qp::Result* last_qp_result() const override { return &last_result(); }
   //! Start-up tension (see set_previous_tensions), then one warm-up solve of the QP at (t0,
   //! state) so that the first step() is hot-started; its answer is not applied.
   void reset(double t0, const PlatformState& state,

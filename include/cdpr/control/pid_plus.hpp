@@ -8,6 +8,8 @@
 //! e_j = l − l_d (the paper prints l_d − l for its own convention). A push that lengthens the
 //! cables gives W·K_p·(l − l_d) ≈ −W·K_p·Wᵀ·δx, a restoring wrench. ė_j = l̇ − l̇_d with
 //! l̇ = −W(x)ᵀẋ and l̇_d = −W(x_d)ᵀẋ_d. The integral uses the rectangle rule over control periods.
+//! When the measurement carries winch encoders, l and l̇ are what they give: the model's lengths
+//! at the reset pose plus the measured changes (a real PID+ reads its joint space from encoders).
 #include <memory>
 
 #include "cdpr/control/controller.hpp"
@@ -25,6 +27,7 @@ class PidPlusController final : public Controller {
   PidPlusController(std::shared_ptr<const model::RobotModel> model, PidPlusGains gains,
                     double control_period, tension::TensionSettings tension_settings = {});
   std::string_view name() const override { return "pid_plus"; }
+  double control_period() const override { return period_; }
   void reset(double t0, const PlatformState& state,
              const trajectory::Trajectory& reference) override;
   void step(double t, const PlatformState& state, const trajectory::Trajectory& reference,
@@ -39,6 +42,7 @@ class PidPlusController final : public Controller {
   double period_;
   tension::TensionDistributor distributor_;
   model::CableState cables_, cables_ref_;
+  VectorX home_lengths_;  //!< the model's cable lengths at the reset pose (encoder homing), m
   model::DynamicsTerms dynamics_;
   VectorX error_, error_rate_, error_integral_, rates_, rates_ref_;
   VectorX joint_force_;  //!< K_p e + K_i ∫e + K_d ė, N (per cable)

@@ -16,20 +16,23 @@
 namespace cdpr::control {
 
 struct SlidingModeGains {
-  Vector6 ce = Vector6::Zero();  //!< C_e, s
-  Vector6 cd = Vector6::Zero();  //!< C_d, 1/s
-  Vector6 q = Vector6::Zero();   //!< Q, 1/s²
-  Vector6 k = Vector6::Zero();   //!< K, m/s² (rad/s²)
+  Vector6 ce = Vector6::Zero();       //!< C_e, s
+  Vector6 cd = Vector6::Zero();       //!< C_d, 1/s
+  Vector6 q = Vector6::Zero();        //!< Q, 1/s²
+  Vector6 k = Vector6::Zero();        //!< K, m/s² (rad/s²)
   double boundary_translation = 0.0;  //!< Δ_t, m
   double boundary_rotation = 0.0;     //!< Δ_r, rad
 };
 
 class SlidingModeController final : public Controller {
  public:
+  //! `control_period` (s): the law is continuous, the period only says where it runs.
   SlidingModeController(std::shared_ptr<const model::RobotModel> model, SlidingModeGains gains,
-                        tension::TensionSettings tension_settings = {});
+                        double control_period, tension::TensionSettings tension_settings = {});
   std::string_view name() const override { return "smc"; }
-  void reset(double t0, const PlatformState& state, const trajectory::Trajectory& reference) override;
+  double control_period() const override { return period_; }
+  void reset(double t0, const PlatformState& state,
+             const trajectory::Trajectory& reference) override;
   void step(double t, const PlatformState& state, const trajectory::Trajectory& reference,
             VectorX& tensions, ControlDiagnostics& diagnostics) override;
 
@@ -39,6 +42,7 @@ class SlidingModeController final : public Controller {
  private:
   std::shared_ptr<const model::RobotModel> model_;
   SlidingModeGains gains_;
+  double period_;
   tension::TensionDistributor distributor_;
   model::CableState cables_;
   model::DynamicsTerms dynamics_;

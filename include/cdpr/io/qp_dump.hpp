@@ -7,6 +7,7 @@
 
 #include "cdpr/qp/problem.hpp"
 #include "cdpr/qp/result.hpp"
+#include "cdpr/sim/tick_observer.hpp"
 
 namespace cdpr::io {
 
@@ -27,6 +28,18 @@ class QpDumpWriter {
   std::FILE* file_ = nullptr;
   std::string buffer_;
   int lines_ = 0;
+};
+
+//! Writes the QP of every tick in [from, to] (s) of a controller that solves one (the MPC).
+class QpDumpObserver final : public sim::TickObserver {
+ public:
+  QpDumpObserver(QpDumpWriter& writer, double from, double to)
+      : writer_(writer), from_(from), to_(to) {}
+  void on_tick(const sim::Tick& tick) override;
+
+ private:
+  QpDumpWriter& writer_;
+  double from_, to_;
 };
 
 }  // namespace cdpr::io

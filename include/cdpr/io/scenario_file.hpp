@@ -9,6 +9,8 @@
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/pid_plus.hpp"
 #include "cdpr/control/sliding_mode.hpp"
+#include "cdpr/io/controller_registry.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -25,6 +27,9 @@ struct Scenario {
   std::optional<control::PidPlusGains> pid_plus;
   std::optional<control::SlidingModeGains> smc;
   std::optional<control::MpcSettings> mpc;
+  //! The robot as built (`plant`); absent: the ideal loop on `robot`.
+  std::optional<sim::PlantSettings> plant;
+  std::string plant_robot_path;  //!< plant.robot resolved, or empty
 
   //! Names of the controllers the scenario configures, in the order pid_plus, smc, mpc.
   std::vector<std::string> controller_names() const;

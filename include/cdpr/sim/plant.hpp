@@ -1,58 +1,57 @@
 #pragma once
-//! The simulated robot: the platform of eq. (1) with massless inextensible cables,
-//!
-//!   ẍ = M(x)⁻¹·(g(x) + W(x)·τ + f_ext − C(x, ẋ)·ẋ),   ẍ = [p̈; ω̇_world],
-//!
-//! integrated on R³ × SO(3) × R⁶ by RKMK4 (Runge–Kutta–Munthe-Kaas with the classical RK4
-//! tableau): within one step the rotation is R = exp(θ̂)·R_n, θ solves θ̇ = dexp⁻¹_θ(ω_world)
-//! (the exact SO(3) dexp⁻¹, so no truncation of its series), and the end rotation is
-//! R_{n+1} = exp(θ̂_{n+1})·R_n. R stays on SO(3) to rounding and no Euler angles are involved.
-//! Position and twist take the plain RK4 update. Fourth order overall (tests/sim/plant_test.cpp).
+//! What the closed loop integrates: the true robot. Two kinds (docs/plant.md): RigidPlant, the
+//! paper's eq. (1) with massless inextensible cables whose input is the tensions themselves, and
+//! ElasticPlant, elastic unilateral cables wound by winches whose input is the motor torques.
+//! The Actuator stage (sim/actuator.hpp) turns the controller's tension command into the input.
 #include <vector>
 
-#include "cdpr/model/dynamics.hpp"
-#include "cdpr/model/kinematics.hpp"
-#include "cdpr/sim/simulation.hpp"
+#include "cdpr/core/types.hpp"
+#include "cdpr/model/pose.hpp"
+#include "cdpr/model/robot_model.hpp"
+#include "cdpr/sim/disturbance.hpp"
 
 namespace cdpr::sim {
 
 class Plant {
  public:
-  //! Keeps a reference to `model` (it must outlive the plant). Sizes every workspace here.
-  explicit Plant(const model::RobotModel& model);
+  virtual ~Plant() = default;
 
-  void set_state(const model::PlatformPose& pose, const TwistVector& twist);
-  const model::PlatformPose& pose() const { return pose_; }
-  const TwistVector& twist() const { return twist_; }  //!< [ṗ; ω_world], reference point
+  //! The true robot (it may differ from the controllers' model).
+  virtual const model::RobotModel& model() const = 0;
 
-  //! ẍ = [p̈; ω̇_world] at a state, with the tensions τ (size m, N) and an external wrench
-  //! (N, N·m, at the reference point, world frame). Uses the plant's workspaces; allocates nothing.
-  Vector6 acceleration(const model::PlatformPose& pose, const TwistVector& twist,
-                       const VectorX& tensions, const Vector6& external_wrench);
+  //! Sets the platform state; a plant with cables also puts them (and its winches) in static
+  //! equilibrium there, holding the platform's weight.
+  virtual void set_state(const model::PlatformPose& pose, const TwistVector& twist) = 0;
+  virtual const model::PlatformPose& pose() const = 0;
+  virtual const TwistVector& twist() const = 0;  //!< [ṗ; ω_world], reference point
 
-  //! One RKMK4 step of length h (s) with τ and the external wrench held constant over it.
-  void step(double h, const VectorX& tensions, const Vector6& external_wrench);
+  //! One control period [t, t + period): at least `substeps` equal integration steps (a plant
+  //! with stiff modes takes more, see substeps_for), `input` held (zero-order hold), the
+  //! disturbance wrench evaluated at each step's midpoint and held over that step. Allocates
+  //! nothing.
+  virtual void advance(double t, double period, int substeps, const VectorX& input,
+                       const std::vector<Disturbance>& disturbances) = 0;
 
-  //! One control period [t, t + period): `substeps` equal RKMK4 steps, τ held (zero-order hold),
-  //! the disturbance wrench evaluated at each sub-step's midpoint and held over that sub-step.
-  void advance(double t, double period, int substeps, const VectorX& tensions,
-               const std::vector<Disturbance>& disturbances);
+  //! The number of integration steps advance() takes for this period and request.
+  virtual int substeps_for(double period, int requested) const {
+    (void)period;
+    return requested;
+  }
 
-  //! True when position, rotation and twist are all finite.
-  bool state_is_finite() const;
+  //! True when the whole state is finite.
+  virtual bool state_is_finite() const = 0;
 
-  const model::RobotModel& model() const { return model_; }
+  //! Tension in each cable where it pulls on the platform, N, at the current state; empty when
+  //! the cables are rigid (the input tensions are then exactly what acts).
+  virtual const VectorX& cable_tensions() const { return no_values_; }
+
+  //! Winch encoders (empty when the plant has no winches): the change of each cable's paid-out
+  //! length since set_state (m, + = paid out) and its rate (m/s), from the drum angles.
+  virtual const VectorX& encoder_length_changes() const { return no_values_; }
+  virtual const VectorX& encoder_length_change_rates() const { return no_values_; }
 
  private:
-  const model::RobotModel& model_;
-  model::PlatformPose pose_;
-  TwistVector twist_ = TwistVector::Zero();
-  model::CableState cables_;
-  model::DynamicsTerms dynamics_;
+  VectorX no_values_;
 };
-
-//! dexp⁻¹ of SO(3) in the left-trivialised form used above: with R(t) = exp(θ̂(t))·R₀ and
-//! Ṙ = ω̂·R, θ̇ = dexp⁻¹_θ(ω) = ω − ½ θ×ω + (1 − (|θ|/2)·cot(|θ|/2))/|θ|² · θ×(θ×ω).
-Vector3 dexp_inverse(const Vector3& theta, const Vector3& omega);
 
 }  // namespace cdpr::sim

@@ -9,20 +9,24 @@ namespace cdpr::sim {
 struct Record {
   int num_cables = 0;
   std::vector<double> time;               //!< t_k, s
-  std::vector<PoseVector> pose;           //!< measured pose at t_k (Euler view of R)
+  std::vector<PoseVector> pose;           //!< true pose at t_k (Euler view of R)
   std::vector<PoseVector> pose_ref;       //!< reference pose at t_k
-  std::vector<TwistVector> twist;         //!< measured [ṗ; ω] at t_k
+  std::vector<TwistVector> twist;         //!< true [ṗ; ω] at t_k
   std::vector<double> error_translation;  //!< e_trans = ‖p_ref − p‖, m
   std::vector<double> error_rotation;     //!< e_rot = angle of R_ref·Rᵀ, rad
   std::vector<VectorX> tensions;          //!< τ(k) applied over [t_k, t_k+1), N
   std::vector<VectorX> length_rates;      //!< l̇(k) = −W(x_k)ᵀẋ_k, m/s
   std::vector<control::ControlDiagnostics> diagnostics;
   std::vector<double> control_time_us;  //!< wall time of controller.step, µs
+  //! With an elastic plant only (else empty): the tension of each cable at the platform at t_k, N.
+  bool has_cable_tensions = false;
+  std::vector<VectorX> cable_tensions;
 
   std::size_t size() const { return time.size(); }
   void reserve(std::size_t n);
   //! Makes the record n samples long, every tensions/length_rates entry sized num_cables (set
-  //! num_cables first), so a run fills it in place without allocating per sample.
+  //! num_cables and has_cable_tensions first), so a run fills it in place without allocating per
+  //! sample.
   void resize(std::size_t n);
 };
 
@@ -38,6 +42,9 @@ struct Metrics {
   double max_tension_rate = 0.0;      //!< max_k,i |τ_i(k) − τ_i(k−1)| / T, N/s (k ≥ 1)
   double max_rms_tension_rate = 0.0;  //!< max_i RMS_k of that rate, N/s
   double energy = 0.0;                //!< Σ_k |l̇(k)ᵀτ(k)|·T, J
+  //! Extremes of the cable tensions at the platform (N), when the record has them.
+  bool has_cable_tensions = false;
+  double max_cable_tension = 0.0, min_cable_tension = 0.0;
   TimeStatistics control_time_us;
 };
 

@@ -1,30 +1,36 @@
 #pragma once
-//! The closed loop (Drake's Simulator idea: a config struct in, a status and a record out). The CLI,
-//! the studies and any binding call exactly simulate().
+//! The closed loop (Drake's Simulator idea: a config struct in, a status and a record out). The
+//! CLI, the studies and any binding call exactly simulate().
 //!
-//! One control tick k (t_k = k·T):  measure the plant state → controller.step(t_k) → tensions held
-//! over [t_k, t_k + T) (zero-order hold) → the plant integrates eq. (1) with RK4 in `substeps`
-//! equal steps, disturbance wrenches evaluated at each sub-step's midpoint and held over it.
-#include <functional>
+//! One control tick k (t_k = k·T), each stage swappable (docs/architecture.md):
+//!
+//!   true state ─► Sensor ─► DelayLine ─► controller.step(t_k) ─► tension command
+//!        ▲                                                              │
+//!        └── Plant.advance over [t_k, t_k + T) ◄── Actuator ◄───────────┘
+//!   TickObservers (recorder, progress, QP dump) see each tick between the step and the advance.
+//!
+//! The plant holds the true robot, the controller its own model. The ideal loop (RigidPlant,
+//! IdealActuator, ExactSensor, no delay) is the paper's: the exact state at once, the tensions
+//! held over the period (zero-order hold), eq. (1) integrated by RK4 in `substeps` steps with
+//! the disturbance wrenches evaluated at each sub-step's midpoint and held over it.
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/sim/actuator.hpp"
+#include "cdpr/sim/disturbance.hpp"
+#include "cdpr/sim/plant.hpp"
 #include "cdpr/sim/record.hpp"
+#include "cdpr/sim/sensor.hpp"
+#include "cdpr/sim/tick_observer.hpp"
 
 namespace cdpr::sim {
 
-//! A wrench at the platform reference point, world frame, over [start, start + duration).
-struct Disturbance {
-  double start = 0.0;     //!< s
-  double duration = 0.0;  //!< s
-  Vector6 wrench = Vector6::Zero();  //!< [N; N·m]
-};
-
 struct SimulationConfig {
   double control_period = 1e-3;  //!< s
-  int substeps = 10;             //!< RK4 steps of the plant per control period
+  int substeps = 10;             //!< RK4 steps of the plant per control period (at least)
   double duration = -1.0;        //!< s; < 0: the trajectory's duration (motion + hold)
   std::vector<Disturbance> disturbances;
   //! Divergence guard: the run stops with SimulationStatus::diverged when the translation error
@@ -32,18 +38,6 @@ struct SimulationConfig {
   //! finite.
   double divergence_translation = 1.0;
   double divergence_rotation = 1.0;
-  //! Called after each tenth of the run (the library never prints; the CLI shows these on long
-  //! runs). Empty: not called.
-  std::function<void(const struct SimulationProgress&)> on_progress;
-};
-
-//! Where a run is, for progress reports.
-struct SimulationProgress {
-  std::string_view controller;
-  double fraction = 0.0;      //!< of the samples done, 0.1 … 1
-  double time = 0.0;          //!< simulated time reached, s
-  double duration = 0.0;      //!< simulated time in all, s
-  double wall_seconds = 0.0;  //!< since the loop started
 };
 
 enum class SimulationStatus {
@@ -60,12 +54,24 @@ struct SimulationResult {
   Record record;
 };
 
-//! Runs the closed loop from rest at the trajectory's start pose. Throws cdpr::ArgumentError on an
-//! invalid config (non-positive period, substeps < 1).
-SimulationResult simulate(const model::RobotModel& model, const trajectory::Trajectory& reference,
-                          control::Controller& controller, const SimulationConfig& config);
+//! The stages of one loop (the caller owns them; they must outlive simulate()).
+struct Loop {
+  Plant* plant = nullptr;        //!< required
+  Actuator* actuator = nullptr;  //!< required
+  Sensor* sensor = nullptr;      //!< required
+  int delay_steps = 0;           //!< control periods between a measurement and its tension
+};
 
-//! Disturbance wrench at time t (sum of the active ones).
-Vector6 disturbance_at(const std::vector<Disturbance>& disturbances, double t);
+//! Runs the closed loop from rest at the trajectory's start pose; the record holds the true
+//! state. Throws cdpr::ArgumentError on an invalid config (non-positive period, substeps < 1,
+//! negative delay) or a controller designed for another control period.
+SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
+                          control::Controller& controller, const SimulationConfig& config,
+                          std::span<TickObserver* const> observers = {});
+
+//! The ideal loop on `model` (a RigidPlant, exact measurement at once).
+SimulationResult simulate(const model::RobotModel& model, const trajectory::Trajectory& reference,
+                          control::Controller& controller, const SimulationConfig& config,
+                          std::span<TickObserver* const> observers = {});
 
 }  // namespace cdpr::sim

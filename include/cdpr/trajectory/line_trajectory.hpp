@@ -6,6 +6,7 @@
 #include "cdpr/core/types.hpp"
 #include "cdpr/trajectory/jerk_limited_profile.hpp"
 #include "cdpr/trajectory/trajectory.hpp"
+#include "cdpr/trajectory/trajectory_sample.hpp"
 
 namespace cdpr::trajectory {
 
@@ -19,20 +20,14 @@ struct LineTrajectoryConfig {
   double hold = 0.0;  //!< s at the goal after arrival
 };
 
-//! Reference at one time: world frame, ω and α world-frame angular velocity/acceleration.
-struct TrajectorySample {
-  PoseVector pose = PoseVector::Zero();
-  Matrix3 rotation = Matrix3::Identity();
-  Vector6 velocity = Vector6::Zero();      //!< [ṗ; ω]
-  Vector6 acceleration = Vector6::Zero();  //!< [p̈; ω̇]
-};
-
 class LineTrajectory final : public Trajectory {
  public:
   explicit LineTrajectory(const LineTrajectoryConfig& config);
 
   double motion_duration() const { return profile_.duration(); }  //!< s, arrival time
-  double duration() const override { return profile_.duration() + hold_; }  //!< s, including the hold
+  double duration() const override {
+    return profile_.duration() + hold_;
+  }  //!< s, including the hold
   const JerkLimitedProfile& profile() const { return profile_; }
 
   TrajectorySample sample(double t) const override;
@@ -40,11 +35,11 @@ class LineTrajectory final : public Trajectory {
  private:
   LineTrajectoryConfig config_;
   JerkLimitedProfile profile_;
-  double length_ = 0.0;         //!< profile distance (m, or rad for a pure rotation)
-  Vector3 direction_;           //!< unit, world frame (zero for a pure rotation)
+  double length_ = 0.0;  //!< profile distance (m, or rad for a pure rotation)
+  Vector3 direction_;    //!< unit, world frame (zero for a pure rotation)
   Matrix3 rotation_start_;
-  Vector3 rotation_axis_;       //!< unit, world frame
-  double rotation_angle_ = 0.0; //!< rad, start → goal
+  Vector3 rotation_axis_;        //!< unit, world frame
+  double rotation_angle_ = 0.0;  //!< rad, start → goal
   double hold_ = 0.0;
 };
 

@@ -1,10 +1,9 @@
 #pragma once
 //! What a controller needs of a reference: a sample at any time.
 #include "cdpr/core/types.hpp"
+#include "cdpr/trajectory/trajectory_sample.hpp"
 
 namespace cdpr::trajectory {
-
-struct TrajectorySample;
 
 class Trajectory {
  public:

@@ -1,6 +1,6 @@
 // The plant against independent truths: conservation laws of a free rigid body, the free-fall
 // parabola, static equilibrium under the distributor's tensions, the order of the integrator.
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ struct BodyInvariants {
   Vector3 com;               // m, world
 };
 
-BodyInvariants invariants(const model::RobotModel& model, const Plant& plant) {
+BodyInvariants invariants(const model::RobotModel& model, const RigidPlant& plant) {
   const Matrix3& R = plant.pose().rotation;
   const Vector3 c = R * model.com_platform();
   const Vector3 omega = plant.twist().tail<3>();
@@ -85,7 +85,7 @@ TEST(Plant, DexpInverseMatchesFiniteDifferenceOfExp) {
 
 TEST(Plant, FreeBodyConservesEnergyAndMomenta) {
   const model::RobotModel model = free_body(0.0);
-  Plant plant(model);
+  RigidPlant plant(model);
   plant.set_state(tilted_pose(), tumbling_twist());
   const VectorX zero_tensions = VectorX::Zero(model.num_cables());
   const BodyInvariants start = invariants(model, plant);
@@ -110,7 +110,7 @@ TEST(Plant, FreeBodyConservesEnergyAndMomenta) {
 
 TEST(Plant, FreeFallFollowsTheParabolaOfTheCom) {
   const model::RobotModel model = free_body(9.81);
-  Plant plant(model);
+  RigidPlant plant(model);
   plant.set_state(tilted_pose(), tumbling_twist());
   const BodyInvariants start = invariants(model, plant);
   const Vector3 v0 = start.linear_momentum / model.mass();
@@ -137,7 +137,7 @@ TEST(Plant, StaticTensionsHoldThePlatformStill) {
       distributor.solve(cables.wrench_matrix, -terms.gravity_wrench, tensions);
   ASSERT_EQ(result.kind, tension::TensionCase::exact);
 
-  Plant plant(*model);
+  RigidPlant plant(*model);
   plant.set_state(pose, TwistVector::Zero());
   const std::vector<Disturbance> none;
   for (int k = 0; k < 1000; ++k) plant.advance(k * 1e-3, 1e-3, 10, tensions, none);
@@ -145,7 +145,7 @@ TEST(Plant, StaticTensionsHoldThePlatformStill) {
   EXPECT_LT(rotation_angle(plant.pose().rotation * pose.rotation.transpose()), 1e-9);
 
   // Control: the same run with the tensions 1 % off does move (the check above can fail).
-  Plant pushed(*model);
+  RigidPlant pushed(*model);
   pushed.set_state(pose, TwistVector::Zero());
   const VectorX off = 1.01 * tensions;
   for (int k = 0; k < 1000; ++k) pushed.advance(k * 1e-3, 1e-3, 10, off, none);
@@ -153,7 +153,7 @@ TEST(Plant, StaticTensionsHoldThePlatformStill) {
 }
 
 // State distance for the convergence study: position, rotation angle and twist.
-double distance(const Plant& a, const Plant& b) {
+double distance(const RigidPlant& a, const RigidPlant& b) {
   return (a.pose().position_world - b.pose().position_world).norm() +
          rotation_angle(a.pose().rotation * b.pose().rotation.transpose()) +
          (a.twist() - b.twist()).norm();
@@ -170,13 +170,13 @@ TEST(Plant, IntegratorIsFourthOrder) {
   disturbance << 40.0, -25.0, 60.0, 12.0, -8.0, 5.0;
 
   auto run = [&](int steps) {
-    Plant plant(*model);
+    RigidPlant plant(*model);
     plant.set_state(pose, tumbling_twist());
     const double h = 1.0 / steps;  // integrate over 1 s
     for (int i = 0; i < steps; ++i) plant.step(h, tensions, disturbance);
     return plant;
   };
-  const Plant reference = run(6400);
+  const RigidPlant reference = run(6400);
   const double e1 = distance(run(50), reference);
   const double e2 = distance(run(100), reference);
   const double e3 = distance(run(200), reference);
@@ -197,7 +197,7 @@ TEST(Plant, AdvanceHoldsTheDisturbanceOverEachSubStepAtItsMidpoint) {
   gust.duration = 1.0;
   gust.wrench << 100.0, 0.0, 300.0, 0.0, 20.0, 0.0;
 
-  Plant by_advance(*model), by_steps(*model);
+  RigidPlant by_advance(*model), by_steps(*model);
   by_advance.set_state(pose, TwistVector::Zero());
   by_steps.set_state(pose, TwistVector::Zero());
   by_advance.advance(0.0, 1e-3, 2, tensions, {gust});

@@ -1,4 +1,4 @@
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -8,6 +8,7 @@
 
 namespace cdpr::sim {
 
+// Defined here, next to its first user, as before the plants were split (dexp.hpp).
 Vector3 dexp_inverse(const Vector3& theta, const Vector3& omega) {
   const double angle2 = theta.squaredNorm();
   double coefficient;  // (1 − (a/2)·cot(a/2)) / a²
@@ -23,16 +24,16 @@ Vector3 dexp_inverse(const Vector3& theta, const Vector3& omega) {
   return omega - 0.5 * cross + coefficient * theta.cross(cross);
 }
 
-Plant::Plant(const model::RobotModel& model)
+RigidPlant::RigidPlant(const model::RobotModel& model)
     : model_(model), cables_(model::make_cable_state(model)) {}
 
-void Plant::set_state(const model::PlatformPose& pose, const TwistVector& twist) {
+void RigidPlant::set_state(const model::PlatformPose& pose, const TwistVector& twist) {
   pose_ = pose;
   twist_ = twist;
 }
 
-Vector6 Plant::acceleration(const model::PlatformPose& pose, const TwistVector& twist,
-                            const VectorX& tensions, const Vector6& external_wrench) {
+Vector6 RigidPlant::acceleration(const model::PlatformPose& pose, const TwistVector& twist,
+                                 const VectorX& tensions, const Vector6& external_wrench) {
   // A state that has blown up has no cable geometry; let NaN propagate to the divergence guard
   // instead of asking the kinematics for lengths of undefined cables.
   if (!pose.position_world.allFinite() || !pose.rotation.allFinite() || !twist.allFinite() ||
@@ -44,7 +45,7 @@ Vector6 Plant::acceleration(const model::PlatformPose& pose, const TwistVector& 
   return model::forward_dynamics(dynamics_, wrench);
 }
 
-void Plant::step(double h, const VectorX& tensions, const Vector6& external_wrench) {
+void RigidPlant::step(double h, const VectorX& tensions, const Vector6& external_wrench) {
   // RKMK4: stage k evaluates at (p_n + c_k·h·v_{k−1}, exp(c_k·h·θ̇_{k−1})·R_n, ẋ_n + c_k·h·a_{k−1})
   // with θ̇ = dexp⁻¹_θ(ω) at that stage's θ; weights 1/6, 1/3, 1/3, 1/6.
   const Vector3 p0 = pose_.position_world;
@@ -90,8 +91,8 @@ void Plant::step(double h, const VectorX& tensions, const Vector6& external_wren
   twist_ = v0 + w * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
 }
 
-void Plant::advance(double t, double period, int substeps, const VectorX& tensions,
-                    const std::vector<Disturbance>& disturbances) {
+void RigidPlant::advance(double t, double period, int substeps, const VectorX& tensions,
+                         const std::vector<Disturbance>& disturbances) {
   const double h = period / static_cast<double>(substeps);
   for (int j = 0; j < substeps; ++j) {
     const double midpoint = t + (static_cast<double>(j) + 0.5) * h;
@@ -99,7 +100,7 @@ void Plant::advance(double t, double period, int substeps, const VectorX& tensio
   }
 }
 
-bool Plant::state_is_finite() const {
+bool RigidPlant::state_is_finite() const {
   return pose_.position_world.allFinite() && pose_.rotation.allFinite() && twist_.allFinite();
 }
 
