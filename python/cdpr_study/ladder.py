@@ -23,7 +23,7 @@ RUNG_LABELS = {
     "ideal": "ideal",
     "delay": "+ delay",
     "noise": "+ noise",
-    "winches": "+ elastic cables\non winches",
+    "winches": "+ winches",
     "model_error": "+ model error",
 }
 NUMBERS = (
@@ -117,7 +117,7 @@ def draw(directory, rows, scenarios, rungs, controllers):
                     axis.plot([k], [y], "x", color="#000000", markersize=10, markeredgewidth=2)
             if log:
                 axis.set_yscale("log")
-            axis.set_xticks(x, [RUNG_LABELS.get(r, r) for r in rungs], fontsize=7)
+            axis.set_xticks(x, [RUNG_LABELS.get(r, r) for r in rungs], fontsize=7, rotation=20)
             axis.set_title(f"{scenario}: {title}", fontsize=9)
         axis = axes[i][len(panels)]
         for controller in controllers:
@@ -127,7 +127,7 @@ def draw(directory, rows, scenarios, rungs, controllers):
                 ys.append(row["control_time_median_us"] if row else float("nan"))
             axis.plot(x, ys, "o-", color=controller_colour(controller, controllers), label=controller_label(controller))
         axis.set_yscale("log")
-        axis.set_xticks(x, [RUNG_LABELS.get(r, r) for r in rungs], fontsize=7)
+        axis.set_xticks(x, [RUNG_LABELS.get(r, r) for r in rungs], fontsize=7, rotation=20)
         axis.set_title(f"{scenario}: median step time [us]", fontsize=9)
         axes[i][0].legend(fontsize=8)
     figure.suptitle("Controllers up the ladder (x: the run diverged and stopped early)", fontsize=11)
