@@ -4,8 +4,10 @@
 
 #include <memory>
 
+#include "cdpr/io/ladder.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/sim/rigid_plant.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/sim/simulation.hpp"
 
 namespace {
@@ -67,6 +69,42 @@ void BM_SimulatePaperScenario(benchmark::State& state, const char* name) {
 }
 BENCHMARK_CAPTURE(BM_SimulatePaperScenario, pid_plus, "pid_plus")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SimulatePaperScenario, smc, "smc")->Unit(benchmark::kMillisecond);
+
+// The plant's cost per simulated second on each rung of the ladder (docs/performance.md): the
+// rung's loop stages hold the stand-in at its start pose for 1000 control periods per iteration.
+void BM_PlantSimulatedSecond(benchmark::State& state) {
+  const io::Scenario& base = paper_scenario();
+  const std::vector<io::LadderRung> rungs = io::ladder_rungs(base);
+  const io::LadderRung& rung = rungs[static_cast<std::size_t>(state.range(0))];
+  sim::RobotAsBuilt robot(*rung.scenario.plant, rung.scenario.robot,
+                          base.simulation.control_period);
+  sim::Loop& loop = robot.loop();
+  const double period = base.simulation.control_period;
+  const model::PlatformPose start = model::PlatformPose::from_vector(base.trajectory.start);
+  loop.plant->set_state(start, TwistVector::Zero());
+  // The command that holds the true platform: the plant's own cable tensions at rest (elastic), or
+  // the static tensions (rigid: any admissible constant command costs the same).
+  const VectorX command = loop.plant->cable_tensions().size() > 0
+                              ? VectorX(loop.plant->cable_tensions())
+                              : VectorX::Constant(base.robot->num_cables(), 1500.0);
+  VectorX input;
+  control::PlatformState measured;
+  loop.sensor->reset(0.0, *loop.plant, measured);
+  const std::vector<sim::Disturbance> none;
+  for (auto _ : state) {
+    loop.plant->set_state(start, TwistVector::Zero());
+    for (int k = 0; k < 1000; ++k) {
+      loop.sensor->measure(k * period, *loop.plant, measured);
+      loop.actuator->apply(command, input);
+      loop.plant->advance(k * period, period, base.simulation.substeps, input, none);
+    }
+    benchmark::DoNotOptimize(measured.pose.position_world.data());
+  }
+  state.SetLabel(rung.name + ", " +
+                 std::to_string(loop.plant->substeps_for(period, base.simulation.substeps)) +
+                 " sub-steps/period");
+}
+BENCHMARK(BM_PlantSimulatedSecond)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

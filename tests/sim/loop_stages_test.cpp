@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/sim/actuator.hpp"
 #include "cdpr/sim/delay_line.hpp"

@@ -220,6 +220,39 @@ TEST(Simulate, StopsWhenTheStateIsNotFinite) {
   EXPECT_EQ(result.stop_time, 0.0);
 }
 
+TEST(Simulate, RefusesAControllerBuiltForAnotherPeriod) {
+  const auto model = test::hephaestus_standin();
+  const trajectory::LineTrajectory reference = hold_trajectory(0.1);
+  HoldController controller(model);
+  controller.period = 2e-3;  // the loop runs at the default 1 ms
+  EXPECT_THROW(simulate(*model, reference, controller, SimulationConfig{}), ArgumentError);
+  controller.period = 1e-3;
+  EXPECT_NO_THROW(simulate(*model, reference, controller, SimulationConfig{}));
+}
+
+TEST(Simulate, ObserversSeeEveryTickAndProgressComesInTenths) {
+  const auto model = test::hephaestus_standin();
+  const trajectory::LineTrajectory reference = hold_trajectory(0.1);
+  HoldController controller(model);
+  struct Counter final : TickObserver {
+    long long ticks = 0;
+    bool in_order = true;
+    void on_tick(const Tick& tick) override {
+      in_order = in_order && tick.index == ticks && tick.command != nullptr;
+      ++ticks;
+    }
+  } counter;
+  std::vector<double> fractions;
+  ProgressObserver progress([&](const SimulationProgress& p) { fractions.push_back(p.fraction); });
+  TickObserver* observers[] = {&counter, &progress};
+  const SimulationResult result =
+      simulate(*model, reference, controller, SimulationConfig{}, observers);
+  EXPECT_EQ(counter.ticks, static_cast<long long>(result.record.size()));
+  EXPECT_TRUE(counter.in_order);
+  ASSERT_EQ(fractions.size(), 10u);
+  EXPECT_NEAR(fractions.back(), 1.0, 1e-12);
+}
+
 TEST(Simulate, RejectsAnInvalidConfig) {
   const auto model = test::hephaestus_standin();
   const trajectory::LineTrajectory reference = hold_trajectory(1.0);

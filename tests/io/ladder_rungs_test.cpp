@@ -1,66 +1,57 @@
-// The closed loop on the robot as built, one rung of the ladder at a time (ideal, + delay,
+// The closed loop on the robot as built, one rung of the ladder (io::ladder_rungs) at a time
+// (ideal, + delay,
 // + noise, + elastic cables on winches, + model error): each completes and tracks; the tensions
 // of a 10 % heavier true robot hold up its weight, not the model's; cables never push; a run is
 // a function of its seed.
-#include "cdpr/sim/robot_as_built.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "cdpr/control/pid_plus.hpp"
+#include "cdpr/control/sliding_mode.hpp"
+#include "cdpr/io/ladder.hpp"
 #include "cdpr/model/kinematics.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "sim/paper_setup.hpp"
+#include "support/paths.hpp"
 
 namespace cdpr::sim {
 namespace {
 
-CableSettings steel_cables() { return {VectorX::Constant(8, 2e6), 2e3}; }
-
-WinchSettings contract_winch() {
-  WinchSettings w;
-  w.drum_radius = 0.05;
-  w.inertia = 0.01;
-  w.viscous_friction = 0.05;
-  w.coulomb_friction = 0.5;
-  w.max_torque = 1000.0;
-  return w;
-}
-
+// The ladder's own rungs (io::ladder_rungs) on the paper scenario: ideal, + delay, + noise,
+// + elastic cables on winches, + model error.
 PlantSettings rung(int level) {
-  PlantSettings p;
-  p.seed = 5;
-  if (level >= 1) p.delay_steps = 1;
-  if (level >= 2) p.sensing = SensingSettings{1e-5, 1e-5, 50.0};
-  if (level >= 3) {
-    p.cables = steel_cables();
-    p.winches = contract_winch();
-  }
-  if (level >= 4) p.perturb = RobotPerturbation{1.1, Vector3(0.0, 0.02, 0.0), 1.2, 0.005};
-  return p;
+  static const std::vector<io::LadderRung> rungs =
+      io::ladder_rungs(io::load_scenario(test::example_scenario()), 5);
+  return *rungs.at(static_cast<std::size_t>(level)).scenario.plant;
 }
 
 SimulationResult run(const PlantSettings& plant, double duration,
-                     const trajectory::Trajectory& reference) {
+                     const trajectory::Trajectory& reference, bool sliding_mode = false) {
   const auto model = test::hephaestus_standin();
   control::PidPlusController pid(model, test::paper_pid_plus_gains(8), 1e-3);
+  control::SlidingModeController smc(model, test::paper_smc_gains(), 1e-3);
   RobotAsBuilt robot(plant, model, 1e-3);
   SimulationConfig config = test::paper_simulation();
   config.duration = duration;
+  if (sliding_mode) return simulate(robot.loop(), reference, smc, config);
   return simulate(robot.loop(), reference, pid, config);
 }
 
 TEST(RobotAsBuilt, EveryRungCompletesAndTracks) {
+  // The sliding-mode controller, the one that keeps tracking up the whole ladder (docs/plant.md):
+  // through the motion and the gust (t = 2 s), each rung stays within a few millimetres, the
+  // model error adds the offset a wrong weight leaves.
   const trajectory::LineTrajectory reference(test::paper_trajectory());
-  // m: the ideal loop's error on this stretch is sub-millimetre; each rung may add to it.
-  const double bounds[5] = {2e-3, 2e-3, 5e-3, 2e-2, 4e-2};
+  const double bounds[5] = {3e-3, 3e-3, 3e-3, 3e-3, 2e-2};  // m
   for (int level = 0; level < 5; ++level) {
-    const SimulationResult r = run(rung(level), 2.5, reference);
+    const SimulationResult r = run(rung(level), 2.5, reference, true);
     ASSERT_EQ(r.status, SimulationStatus::completed) << "rung " << level << ": " << r.message;
     const double max_error =
         *std::max_element(r.record.error_translation.begin(), r.record.error_translation.end());
     EXPECT_LT(max_error, bounds[level]) << "rung " << level;
     EXPECT_EQ(r.record.has_cable_tensions, level >= 3) << "rung " << level;
+    EXPECT_EQ(rung(level).delay_steps, level >= 1 ? 1 : 0);
     for (const VectorX& t : r.record.cable_tensions)
       ASSERT_GE(t.minCoeff(), 0.0) << "rung " << level << ": a cable pushed";
     std::printf("rung %d: max e_trans %.3g mm\n", level, 1e3 * max_error);
@@ -68,8 +59,8 @@ TEST(RobotAsBuilt, EveryRungCompletesAndTracks) {
 }
 
 TEST(RobotAsBuilt, TheTensionsHoldUpTheTrueRobotsWeight) {
-  // At rest on a hold, the PID+'s integral finds the weight of a 10 % heavier true robot; the
-  // cable tensions at the platform then balance 1.1·m·g, not the model's m·g.
+  // At rest on a hold under the SMC (whose model says m), the elastic cables of a 10 % heavier
+  // true robot balance 1.1·m·g, not the model's m·g: the platform sags until they do.
   trajectory::LineTrajectoryConfig hold = test::paper_trajectory();
   hold.goal = hold.start;
   hold.hold = 6.0;
@@ -78,7 +69,7 @@ TEST(RobotAsBuilt, TheTensionsHoldUpTheTrueRobotsWeight) {
   plant.sensing.reset();
   plant.delay_steps = 0;
   plant.perturb = RobotPerturbation{1.1, Vector3::Zero(), 1.0, 0.0};
-  const SimulationResult r = run(plant, 6.0, reference);
+  const SimulationResult r = run(plant, 6.0, reference, true);
   ASSERT_EQ(r.status, SimulationStatus::completed) << r.message;
   const auto model = test::hephaestus_standin();
   const model::RobotModel heavier = perturbed_robot(*model, *plant.perturb, plant.seed);
