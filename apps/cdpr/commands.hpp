@@ -46,6 +46,16 @@ struct ImportCasprArgs {
 };
 int run_import_caspr(const ImportCasprArgs& args);
 
+struct LadderArgs {
+  std::vector<std::string> scenarios;
+  std::string out;
+  std::vector<std::string> controllers;  // empty: all each scenario configures
+  bool quiet = false;
+  bool force = false;
+  bool figures = true;
+};
+int run_ladder(const LadderArgs& args);
+
 }  // namespace cdpr::cli
 
 namespace cdpr::io {

@@ -9,11 +9,11 @@
 #include "cdpr/io/results.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
-#include "cdpr/trajectory/line_trajectory.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {
 namespace fs = std::filesystem;
+
 namespace {
 
 void print_summary(const std::vector<io::RunOutput>& runs) {
@@ -34,43 +34,28 @@ void print_summary(const std::vector<io::RunOutput>& runs) {
 
 int run_compare(const CompareArgs& args) {
   const io::Scenario scenario = io::load_scenario(args.scenario);
-  std::vector<std::string> names =
-      args.controllers.empty() ? scenario.controller_names() : args.controllers;
-  if (names.empty())
-    throw InputError("controllers", "none", "at least one of pid_plus, smc, mpc", scenario.path);
-  // Refuse unknown or unconfigured names before anything runs.
-  for (const std::string& name : names) (void)io::make_controller(scenario, name);
+  const std::vector<std::string> names = io::study_controllers(scenario, args.controllers);
   if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
 
-  std::error_code ec;
-  fs::create_directories(args.out, ec);
-  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
-  // A previous study's report must not look like this one's while it runs.
-  for (const char* stale : {"report.md", "metrics.csv", "replay.html"}) fs::remove(fs::path(args.out) / stale, ec);
-
-  std::vector<io::RunOutput> runs;
-  bool all_complete = true;
-  for (const std::string& name : names) {
-    if (!args.quiet)
-      std::fprintf(stderr, "[%zu/%zu] %s\n", runs.size() + 1, names.size(), name.c_str());
-    io::RunOptions options;
-    if (!args.quiet) options.on_progress = print_progress;
-    runs.push_back(io::run_scenario(scenario, name, options));
-    io::write_run((fs::path(args.out) / name).string(), runs.back());
-    print_run_warnings(args.scenario, name, runs.back().metrics, scenario.simulation.control_period);
-    if (runs.back().result.status != sim::SimulationStatus::completed) {
-      all_complete = false;
-      std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", name.c_str(),
-                   runs.back().result.stop_time, runs.back().result.message.c_str());
-    }
+  io::StudyOptions options;
+  if (!args.quiet) {
+    options.on_start = [](std::size_t i, std::size_t n, const std::string& name) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", i, n, name.c_str());
+    };
+    options.on_progress = print_progress;
   }
-  io::write_file_atomic((fs::path(args.out) / "scenario.json").string(),
-                        io::scenario_json(scenario, scenario.make_reference()->duration()));
-  io::write_file_atomic((fs::path(args.out) / "metrics.csv").string(), io::metrics_csv(runs));
-  if (args.replay) {
-    std::vector<io::ReplayRun> replay;
-    for (const io::RunOutput& run : runs) replay.push_back(io::replay_run(run));
-    io::write_replay((fs::path(args.out) / "replay.html").string(), scenario, replay);
+  options.on_run_done = [&](const io::RunOutput& run) {
+    print_run_warnings(args.scenario, run.controller, run.metrics,
+                       scenario.simulation.control_period);
+  };
+  options.replay = args.replay;
+  const std::vector<io::RunOutput> runs = io::run_study(scenario, names, args.out, options);
+  bool all_complete = true;
+  for (const io::RunOutput& run : runs) {
+    if (run.result.status == sim::SimulationStatus::completed) continue;
+    all_complete = false;
+    std::fprintf(stderr, "cdpr: %s stopped at t = %g s: %s\n", run.controller.c_str(),
+                 run.result.stop_time, run.result.message.c_str());
   }
   print_summary(runs);
 

@@ -6,6 +6,8 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/sim/run_warnings.hpp"
 #include "cdpr/sim/simulation.hpp"
+#include "cdpr/io/controller_registry.hpp"
+#include "cdpr/sim/tick_observer.hpp"
 #include "commands.hpp"
 
 void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
@@ -40,7 +42,10 @@ int main(int argc, char** argv) {
   auto* cmd_sim =
       app.add_subcommand("simulate", "Run one closed loop; write timeseries.csv and metrics.json");
   cmd_sim->add_option("scenario", simulate.scenario, "scenario file (YAML)")->required();
-  cmd_sim->add_option("--controller", simulate.controller, "pid_plus | smc | mpc")->required();
+  cmd_sim
+      ->add_option("--controller", simulate.controller,
+                   "one of " + cdpr::io::controller_names_text())
+      ->required();
   cmd_sim->add_option("--out", simulate.out, "output folder")->required();
   cmd_sim->add_option("--dump-qp", simulate.dump_qp, "write every MPC QP to this JSON Lines file");
   cmd_sim->add_option("--dump-from", simulate.dump_from, "first time of the QP dump (s)");
@@ -108,6 +113,18 @@ int main(int argc, char** argv) {
   bool cmp_no_replay = false;
   cmd_cmp->add_flag("--no-replay", cmp_no_replay, "do not write replay.html (the 3D replay page)");
 
+  LadderArgs ladder;
+  auto* cmd_ladder = app.add_subcommand(
+      "ladder", "Run the controllers up the ladder ideal, +delay, +noise, +winches, +model error");
+  cmd_ladder->add_option("scenarios", ladder.scenarios, "scenario files (YAML)")->required();
+  cmd_ladder->add_option("--out", ladder.out, "output folder")->required();
+  cmd_ladder->add_option("--controllers", ladder.controllers,
+                         "subset to run (default: all configured)");
+  cmd_ladder->add_flag("--quiet", ladder.quiet, "no progress on stderr");
+  cmd_ladder->add_flag("--force", ladder.force, "run even if the pre-flight check refuses a task");
+  bool ladder_no_figures = false;
+  cmd_ladder->add_flag("--no-figures", ladder_no_figures, "skip the figure and report.md");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -125,12 +142,14 @@ int main(int argc, char** argv) {
   workspace.figures = !ws_no_figures;
   simulate.replay = !sim_no_replay;
   compare.replay = !cmp_no_replay;
+  ladder.figures = !ladder_no_figures;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
     if (*cmd_cmp) return run_compare(compare);
     if (*cmd_ws) return run_workspace(workspace);
     if (*cmd_caspr) return run_import_caspr(import_caspr);
+    if (*cmd_ladder) return run_ladder(ladder);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

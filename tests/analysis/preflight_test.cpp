@@ -366,7 +366,7 @@ class KnotSpike final : public trajectory::Trajectory {
 };
 
 TEST(Preflight, KnotTimesOfTheReferenceAreCheckedBetweenGridSamples) {
-  const auto robot = test::hephaestus_standin();
+  const auto robot = test::standin_robot();
   EXPECT_NE(preflight(*robot, KnotSpike(false), {}).verdict, PreflightVerdict::refused);
   const PreflightReport report = preflight(*robot, KnotSpike(true), {});
   ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();

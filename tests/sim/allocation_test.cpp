@@ -3,7 +3,7 @@
 // sees every heap allocation made while counting is on.
 #include <gtest/gtest.h>
 
-#include "cdpr/sim/plant.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 #include "sim/paper_setup.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -22,7 +22,7 @@ TEST_F(Allocation, CountingWorks) {
 
 TEST_F(Allocation, PlantAdvanceAllocatesNothing) {
   const auto model = test::standin_robot();
-  Plant plant(*model);
+  RigidPlant plant(*model);
   plant.set_state(model::PlatformPose::from_vector(test::paper_trajectory().start),
                   TwistVector::Zero());
   const VectorX tensions = VectorX::Constant(8, 1500.0);
@@ -65,7 +65,7 @@ TEST_F(Allocation, PidPlusStepAllocatesNothing) {
 }
 
 TEST_F(Allocation, SlidingModeStepAllocatesNothing) {
-  control::SlidingModeController controller(test::standin_robot(), test::paper_smc_gains());
+  control::SlidingModeController controller(test::standin_robot(), test::paper_smc_gains(), 1e-3);
   expect_steps_allocate_nothing(controller);
 }
 
@@ -73,7 +73,7 @@ TEST_F(Allocation, SimulateAllocatesOnlyInItsSetup) {
   // The allocations of a run do not grow with its length.
   const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference(test::paper_trajectory());
-  control::SlidingModeController controller(model, test::paper_smc_gains());
+  control::SlidingModeController controller(model, test::paper_smc_gains(), 1e-3);
   auto run = [&](double duration) {
     SimulationConfig config = test::paper_simulation();
     config.duration = duration;

@@ -46,7 +46,7 @@ TEST(GainScaling, TheSameNormalisedGainsGiveASimilarResponseOnBothRobots) {
   const control::PidPlusResponse response{2.0, 0.7, 0.1};
   const model::PlatformPose start =
       model::PlatformPose::from_vector(test::paper_trajectory().start);
-  const auto heavy = test::hephaestus_standin();
+  const auto heavy = test::standin_robot();
   const auto light = light_robot();
   const Outcome h =
       run_pid_plus(heavy, control::pid_plus_gains_for_response(*heavy, start, response));

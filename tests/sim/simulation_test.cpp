@@ -27,6 +27,7 @@ class HoldController final : public control::Controller {
   explicit HoldController(std::shared_ptr<const model::RobotModel> model)
       : model_(std::move(model)) {}
   std::string_view name() const override { return "hold"; }
+  double control_period() const override { return period; }
   void reset(double t0, const control::PlatformState& state,
              const trajectory::Trajectory&) override {
     ++resets;
@@ -51,6 +52,7 @@ class HoldController final : public control::Controller {
   PoseVector reset_pose = PoseVector::Zero();
   std::vector<double> times;
   double scale = 1.0;
+  double period = 1e-3;  //!< s, what control_period() declares
   const VectorX& hold() const { return hold_; }
 
  private:
@@ -63,6 +65,7 @@ class ConstantController final : public control::Controller {
  public:
   explicit ConstantController(VectorX tensions) : tensions_(std::move(tensions)) {}
   std::string_view name() const override { return "constant"; }
+  double control_period() const override { return 1e-3; }
   void reset(double, const control::PlatformState&, const trajectory::Trajectory&) override {}
   void step(double, const control::PlatformState&, const trajectory::Trajectory&, VectorX& tensions,
             control::ControlDiagnostics&) override {
@@ -101,6 +104,7 @@ TEST(Simulate, SamplesEveryPeriodFromZeroToTheRoundedDuration) {
   const trajectory::LineTrajectory reference = hold_trajectory(0.5);
   HoldController controller(model);
   SimulationConfig config;
+  controller.period = 2e-3;
   config.control_period = 2e-3;
   config.duration = 0.0219;  // K = round(10.95) = 11
   const SimulationResult result = simulate(*model, reference, controller, config);
@@ -214,6 +218,39 @@ TEST(Simulate, StopsWhenTheStateIsNotFinite) {
   EXPECT_NE(result.message.find("not finite"), std::string::npos);
   EXPECT_EQ(result.record.size(), 1u);  // the first sample was finite, the next was not
   EXPECT_EQ(result.stop_time, 0.0);
+}
+
+TEST(Simulate, RefusesAControllerBuiltForAnotherPeriod) {
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = hold_trajectory(0.1);
+  HoldController controller(model);
+  controller.period = 2e-3;  // the loop runs at the default 1 ms
+  EXPECT_THROW(simulate(*model, reference, controller, SimulationConfig{}), ArgumentError);
+  controller.period = 1e-3;
+  EXPECT_NO_THROW(simulate(*model, reference, controller, SimulationConfig{}));
+}
+
+TEST(Simulate, ObserversSeeEveryTickAndProgressComesInTenths) {
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = hold_trajectory(0.1);
+  HoldController controller(model);
+  struct Counter final : TickObserver {
+    long long ticks = 0;
+    bool in_order = true;
+    void on_tick(const Tick& tick) override {
+      in_order = in_order && tick.index == ticks && tick.command != nullptr;
+      ++ticks;
+    }
+  } counter;
+  std::vector<double> fractions;
+  ProgressObserver progress([&](const SimulationProgress& p) { fractions.push_back(p.fraction); });
+  TickObserver* observers[] = {&counter, &progress};
+  const SimulationResult result =
+      simulate(*model, reference, controller, SimulationConfig{}, observers);
+  EXPECT_EQ(counter.ticks, static_cast<long long>(result.record.size()));
+  EXPECT_TRUE(counter.in_order);
+  ASSERT_EQ(fractions.size(), 10u);
+  EXPECT_NEAR(fractions.back(), 1.0, 1e-12);
 }
 
 TEST(Simulate, RejectsAnInvalidConfig) {

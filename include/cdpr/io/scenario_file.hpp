@@ -10,6 +10,8 @@
 #include "cdpr/control/pid_plus.hpp"
 #include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/control/sliding_mode.hpp"
+#include "cdpr/io/controller_registry.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -35,6 +37,9 @@ struct Scenario {
   std::optional<control::PidPlusResponse> pid_plus_response;
   std::optional<control::SlidingModeGains> smc;
   std::optional<control::MpcSettings> mpc;
+  //! The robot as built (`plant`); absent: the ideal loop on `robot`.
+  std::optional<sim::PlantSettings> plant;
+  std::string plant_robot_path;  //!< plant.robot resolved, or empty
 
   std::shared_ptr<const trajectory::Trajectory> make_reference() const;
 

@@ -3,10 +3,9 @@
 #include <vector>
 
 #include "cdpr/core/types.hpp"
+#include "cdpr/trajectory/trajectory_sample.hpp"
 
 namespace cdpr::trajectory {
-
-struct TrajectorySample;
 
 class Trajectory {
  public:
