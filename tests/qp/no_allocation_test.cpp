@@ -9,8 +9,8 @@
 namespace cdpr::qp {
 namespace {
 
-using DenseSolverNoAllocation = test::AllocationTest;
-using test::allocations_during;
+using DenseSolverNoAllocation = cdpr::test::AllocationTest;
+using cdpr::test::allocations_during;
 
 TEST_F(DenseSolverNoAllocation, TheCounterSeesEigenAndNewAllocations) {
   // Positive control: without it a broken counter would make the real test pass vacuously.
