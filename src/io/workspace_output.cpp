@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "cdpr/core/error.hpp"
@@ -124,6 +125,24 @@ std::string workspace_report_md(const WorkspaceRun& run) {
                   r.points[static_cast<std::size_t>(index)].capacity_margin,
                   pose_text(r.grid.pose(index)).c_str());
     md += line;
+  }
+  // The extent of the feasible poses along every axis that varies: how far it can move or tilt.
+  if (r.feasible > 0) {
+    static const char* axes[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    static const char* units[] = {"m", "m", "m", "rad", "rad", "rad"};
+    PoseVector lo = PoseVector::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      if (!r.points[i].feasible) continue;
+      const PoseVector x = r.grid.pose(static_cast<long long>(i));
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    for (int k = 0; k < 6; ++k) {
+      if (r.grid.axes[static_cast<std::size_t>(k)].count() < 2) continue;
+      std::snprintf(line, sizeof line, "- Feasible %s from %.4g to %.4g %s.\n", axes[k], lo[k],
+                    hi[k], units[k]);
+      md += line;
+    }
   }
   md +=
       "\nA pose is feasible when tensions within the limits hold the platform at rest there "
