@@ -72,7 +72,8 @@ struct CapacityMarginData {
 };
 
 //! The margin for a wrench matrix W (6×m, unscaled) and a gravity wrench g (as
-//! model::DynamicsTerms::gravity_wrench: the weight's force and moment). Allocates nothing.
+//! model::DynamicsTerms::gravity_wrench: the weight's force and moment). `settings` must pass
+//! validate() (not re-checked here: this is the inner loop of a workspace). Allocates nothing.
 CapacityMarginResult capacity_margin(const model::RobotModel& model, const Matrix6X& wrench_matrix,
                                      const Vector6& gravity_wrench,
                                      const CapacityMarginSettings& settings,
