@@ -1,6 +1,7 @@
 # CAROCA (robots/caroca.yaml, 150 kg, cables 0..1000 N): a waypoint task — three rest-to-rest legs
-# through four poses (one with a 0.1 rad yaw), then a hold with a small gust. The gains are the
+# through four poses (one with a 0.1 rad yaw), a small gust on the last leg, then a hold. The gains are the
 # paper's scaled to the 150 kg platform (PID+, MPC pose weight) and to the 1 kN cables (MPC rate).
+# Measured: max e_trans 0.38 mm PID+, 1.3 mm SMC, 0.03 mm MPC; tensions 209..492 N.
 robot: ../robots/caroca.yaml
 control_period: 0.001
 trajectory:

@@ -3,7 +3,8 @@
 # gust during the hold. CASPR gives the platform 1 kg and 1 kg*m^2: the gains are the paper's
 # scaled to that mass (PID+, MPC pose weight) and to the 1 kN cables (MPC rate cap). The pre-flight
 # warns of a thin static margin (3 N against 5 % of 1 kN): a 9.81 N platform cannot keep its cables
-# 50 N away from tau_min = 0, whatever the path.
+# 50 N away from tau_min = 0, whatever the path. Measured: max e_trans 2.4 mm PID+, 4.6 mm SMC
+# (the 0.5 N gust is 0.5 m/s^2 on 1 kg), 0.006 mm MPC.
 robot: ../robots/nist_robocrane.yaml
 control_period: 0.001
 trajectory:
