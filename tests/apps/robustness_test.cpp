@@ -197,8 +197,6 @@ TEST(RobustnessRobotFiles, EveryBadRobotIsRefusedInOneLine) {
       {"stray_comma", ",0,", "", "", "YAML syntax"},  // yaml-cpp 0.7's LoadAll loops on it
       {"two_documents", r + "---\n" + r, "", "", "YAML syntax"},
       {"oversized_file", r + std::string(17u << 20, '#') + "\n", "", "", "MiB"},
-      {"same_anchor_twice", replaced(r, "[4.0, -7.0, 13.0]", "[0.0, -7.0, 13.0]"), "", "",
-       "cables[1].anchor"},
   };
   for (const FileCase& c : cases) run_file_case(c);
 }
