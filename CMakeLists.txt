@@ -36,7 +36,7 @@ set(CDPR_PYTHON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set(CDPR_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/cdpr/python)
 
 # One static library per layer; layers point one way:
-#   core <- qp, trajectory <- model <- tension <- control <- sim <- io <- apps
+#   core <- qp, trajectory <- model <- tension <- control <- sim <- io <- campaign <- apps
 function(cdpr_add_layer name)
   cmake_parse_arguments(ARG "" "" "DEPS;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -77,11 +77,25 @@ cdpr_add_layer(io DEPS sim PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(cdpr_io PRIVATE
   CDPR_PYTHON_SOURCE_DIR="${CDPR_PYTHON_SOURCE_DIR}"
   CDPR_PYTHON_INSTALL_DIR="${CDPR_PYTHON_INSTALL_DIR}")
+# Campaigns sit above io: a run is a scenario read from a varied YAML tree (io) and run (io's
+# run_scenario). The MPI driver is compiled in only when MPI is found (Debian: libopenmpi-dev).
+option(CDPR_WITH_MPI "Build the MPI driver of cdpr campaign when MPI is found" ON)
+if(CDPR_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+find_package(Threads REQUIRED)
+if(MPI_CXX_FOUND)
+  cdpr_add_layer(campaign DEPS io PRIVATE_LIBS MPI::MPI_CXX Threads::Threads)
+  target_compile_definitions(cdpr_campaign PRIVATE CDPR_HAVE_MPI=1)
+  set(CDPR_CONFIG_MPI "find_dependency(MPI COMPONENTS CXX)")
+else()
+  cdpr_add_layer(campaign DEPS io PRIVATE_LIBS Threads::Threads)
+endif()
 
 add_library(cdpr_cdpr INTERFACE)
 add_library(cdpr::cdpr ALIAS cdpr_cdpr)
 set_target_properties(cdpr_cdpr PROPERTIES EXPORT_NAME cdpr)
-target_link_libraries(cdpr_cdpr INTERFACE cdpr_io)
+target_link_libraries(cdpr_cdpr INTERFACE cdpr_campaign)
 
 if(CDPR_BUILD_APPS)
   find_package(CLI11 REQUIRED)

@@ -9,6 +9,7 @@ packages=(
   coinor-libipopt-dev            # independent QP solver, for the cross-check tests only
   clang libclang-rt-14-dev       # libFuzzer target of the YAML loaders
   python3 python3-matplotlib python3-numpy   # figures of `cdpr compare`
+  openmpi-bin libopenmpi-dev     # `cdpr campaign` under mpirun/srun (the MPI driver is optional)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -29,7 +29,7 @@ function(cdpr_add_layer_tests layer)
   gtest_discover_tests(cdpr_${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endfunction()
 
-foreach(layer core trajectory model tension control sim io)
+foreach(layer core trajectory model tension control sim io campaign)
   cdpr_add_layer_tests(${layer})
 endforeach()
 
@@ -51,6 +51,9 @@ if(CDPR_BUILD_APPS)
   if(TARGET cdpr_apps_tests)
     target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_CLI_PATH="$<TARGET_FILE:cdpr_cli>")
     add_dependencies(cdpr_apps_tests cdpr_cli)
+    if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+      target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
   endif()
 endif()
 

@@ -47,6 +47,17 @@ struct LadderArgs {
 };
 int run_ladder(const LadderArgs& args);
 
+struct CampaignArgs {
+  std::string campaign, out;
+  int jobs = 0;  // 0: every core
+  bool resume = false;
+  std::string shard;   // "I/K" or empty
+  long long run = -1;  // >= 0: only that run, with its full outputs
+  bool quiet = false;
+  bool figures = true;
+};
+int run_campaign(const CampaignArgs& args);
+
 //! Runs `python -m MODULE DIR` (the cdpr_study package on PYTHONPATH); returns its exit status.
 int run_python_module(const std::string& module, const std::string& dir);
 

@@ -67,6 +67,21 @@ int main(int argc, char** argv) {
   bool ladder_no_figures = false;
   cmd_ladder->add_flag("--no-figures", ladder_no_figures, "skip the figure and report.md");
 
+  CampaignArgs campaign;
+  auto* cmd_campaign = app.add_subcommand(
+      "campaign", "Many closed loops (Monte Carlo, sweeps): runs.csv, summary.md, figures");
+  cmd_campaign->add_option("campaign", campaign.campaign, "campaign file (YAML)")->required();
+  cmd_campaign->add_option("--out", campaign.out, "output folder")->required();
+  cmd_campaign->add_option("--jobs", campaign.jobs, "threads (default: every core; 1 per MPI rank)")
+      ->check(CLI::PositiveNumber);
+  cmd_campaign->add_flag("--resume", campaign.resume, "run only what an interrupted campaign left");
+  cmd_campaign->add_option("--shard", campaign.shard, "I/K: only the I-th of K disjoint parts");
+  cmd_campaign->add_option("--run", campaign.run, "only run K, with its full outputs in --out")
+      ->check(CLI::NonNegativeNumber);
+  cmd_campaign->add_flag("--quiet", campaign.quiet, "no progress on stderr");
+  bool campaign_no_figures = false;
+  cmd_campaign->add_flag("--no-figures", campaign_no_figures, "skip summary.md and the figures");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -80,11 +95,13 @@ int main(int argc, char** argv) {
   }
   compare.figures = !no_figures;
   ladder.figures = !ladder_no_figures;
+  campaign.figures = !campaign_no_figures;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
     if (*cmd_cmp) return run_compare(compare);
     if (*cmd_ladder) return run_ladder(ladder);
+    if (*cmd_campaign) return run_campaign(campaign);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

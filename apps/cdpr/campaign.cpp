@@ -1,0 +1,74 @@
+#include <cstdio>
+#include <string>
+
+#include "cdpr/campaign/campaign_run.hpp"
+#include "cdpr/core/error.hpp"
+#include "cdpr/io/campaign_file.hpp"
+#include "commands.hpp"
+
+namespace cdpr::cli {
+
+namespace {
+
+void parse_shard(const std::string& text, campaign::CampaignOptions& options) {
+  unsigned long i = 0, k = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lu/%lu%c", &i, &k, &tail) != 2 || k < 1 || i < 1 || i > k)
+    throw InputError("--shard", text, "I/K with 1 <= I <= K (e.g. 2/4)");
+  options.shard_index = i;
+  options.shard_count = k;
+}
+
+void print_campaign_progress(const campaign::CampaignProgress& p) {
+  std::fprintf(stderr,
+               "[cdpr] campaign: %zu/%zu runs done, %zu failed, %.0f s elapsed, ETA %.0f s\n",
+               p.done, p.total, p.failed, p.elapsed_seconds, p.eta_seconds);
+}
+
+}  // namespace
+
+int run_campaign(const CampaignArgs& args) {
+  // Everything is validated here, before any run starts or any file is touched.
+  const io::Campaign campaign = io::load_campaign(args.campaign);
+  if (args.run >= 0) {
+    const campaign::RunResult r =
+        campaign::run_single(campaign, static_cast<std::size_t>(args.run), args.out);
+    if (!args.quiet) std::fprintf(stderr, "run %lld -> %s/row.csv\n", args.run, args.out.c_str());
+    return r.failed ? kExitDiverged : kExitOk;
+  }
+  campaign::CampaignOptions options;
+  options.out_dir = args.out;
+  options.jobs = args.jobs;
+  options.resume = args.resume;
+  if (!args.shard.empty()) parse_shard(args.shard, options);
+  if (!args.quiet) {
+    // One line a second at most (and the last), so a long campaign does not flood the log.
+    options.on_progress = [last = -1.0](const campaign::CampaignProgress& p) mutable {
+      if (p.done == p.total || p.elapsed_seconds - last >= 1.0) {
+        last = p.elapsed_seconds;
+        print_campaign_progress(p);
+      }
+    };
+  }
+  const campaign::CampaignOutcome outcome = campaign::run_campaign(campaign, options);
+  if (!outcome.writer) return kExitOk;
+  if (!args.quiet)
+    std::fprintf(
+        stderr,
+        "cdpr: campaign: %zu runs (%zu failed, %zu done before) over %d process%s -> %s/runs.csv\n",
+        outcome.runs, outcome.failed, outcome.skipped, outcome.ranks,
+        outcome.ranks == 1 ? "" : "es", args.out.c_str());
+  if (args.figures) {
+    const int rc = run_python_module("cdpr_study.campaign", args.out);
+    if (rc != 0) {
+      std::fprintf(stderr,
+                   "cdpr: %s: summary.md and the figures could not be made (python exit %d); the "
+                   "runs are in %s/runs.csv\n",
+                   args.out.c_str(), rc, args.out.c_str());
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace cdpr::cli

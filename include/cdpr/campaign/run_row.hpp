@@ -1,0 +1,34 @@
+#pragma once
+//! One run of a campaign and its row of runs.csv. A row is a function of (campaign, run) alone:
+//! no wall time, no worker, numbers in shortest round-trip form.
+#include <cstddef>
+#include <string>
+
+#include "cdpr/io/campaign_file.hpp"
+#include "cdpr/io/study.hpp"
+
+namespace cdpr::campaign {
+
+struct RunResult {
+  std::size_t run = 0;
+  std::string row;            //!< the runs.csv line, without its newline
+  bool failed = false;        //!< status other than "completed"
+  double wall_seconds = 0.0;  //!< of this run, for timing.csv only
+  double cpu_seconds = 0.0;   //!< CPU time of the thread that ran it
+};
+
+//! The header of runs.csv: run, controller, sample, one column per vary path, the nine scalar
+//! metrics of metrics.json, status, then max_cable_tension, min_cable_tension (empty without an
+//! elastic plant), stop_time and message.
+std::string runs_csv_header(const io::Campaign& campaign);
+
+//! Number of fields of a runs.csv line of this campaign.
+std::size_t runs_csv_fields(const io::Campaign& campaign);
+
+//! Runs `run` and formats its row. Never throws for a run's own failure: a diverged run keeps its
+//! status, and an error building or running it becomes status "error" with its message. When
+//! `output` is given it receives the full run (for `--run K`).
+RunResult execute_run(const io::Campaign& campaign, std::size_t run,
+                      io::RunOutput* output = nullptr);
+
+}  // namespace cdpr::campaign

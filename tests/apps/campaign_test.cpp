@@ -1,0 +1,216 @@
+// `cdpr campaign` end to end: the same runs.csv rows under --jobs 1, --jobs 2, mpirun -n 2 and two
+// shards; a row equals the single run of its variant; SIGKILL + --resume loses and repeats nothing.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "support/paths.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string campaign_file() {
+  return cdpr::test::source_dir() + "/tests/campaign/data/tiny_campaign.yaml";
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("cdpr_campaign_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+int shell(const std::string& cmd) {
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+int campaign(const fs::path& out, const std::string& extra, const std::string& prefix = "") {
+  return shell(prefix + "'" + CDPR_CLI_PATH + "' campaign '" + campaign_file() + "' --out '" +
+               out.string() + "' --quiet --no-figures " + extra + " 2>'" + out.string() + ".err'");
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// The header and the rows sorted by run (rows may come in any order).
+struct Rows {
+  std::string header;
+  std::map<long, std::string> by_run;
+  std::size_t count = 0;
+};
+Rows rows_of(const fs::path& csv) {
+  Rows r;
+  const std::vector<std::string> ls = lines(slurp(csv));
+  if (ls.empty()) return r;
+  r.header = ls[0];
+  for (std::size_t i = 1; i < ls.size(); ++i, ++r.count) r.by_run[std::stol(ls[i])] = ls[i];
+  return r;
+}
+
+const Rows& reference() {
+  static const Rows ref = [] {
+    const fs::path out = scratch("jobs1");
+    EXPECT_EQ(campaign(out, "--jobs 1"), 0) << slurp(out.string() + ".err");
+    return rows_of(out / "runs.csv");
+  }();
+  return ref;
+}
+
+TEST(CliCampaign, JobsOneGivesEveryRunOnceWithItsStatus) {
+  const Rows& ref = reference();
+  ASSERT_EQ(ref.count, 12u);
+  ASSERT_EQ(ref.by_run.size(), 12u);
+  EXPECT_EQ(ref.by_run.rbegin()->first, 11);
+  EXPECT_EQ(ref.header.rfind("run,controller,sample,trajectory.max_velocity,", 0), 0u);
+  for (const auto& [run, row] : ref.by_run)
+    EXPECT_NE(row.find(",completed,"), std::string::npos) << row;
+}
+
+TEST(CliCampaign, JobsTwoGivesTheSameRows) {
+  const fs::path out = scratch("jobs2");
+  ASSERT_EQ(campaign(out, "--jobs 2"), 0) << slurp(out.string() + ".err");
+  const Rows r = rows_of(out / "runs.csv");
+  EXPECT_EQ(r.header, reference().header);
+  EXPECT_EQ(r.count, 12u);
+  EXPECT_EQ(r.by_run, reference().by_run);
+  EXPECT_EQ(lines(slurp(out / "timing.csv")).size(), 13u);
+}
+
+TEST(CliCampaign, TwoShardsTogetherGiveTheSameRows) {
+  const fs::path a = scratch("shard1"), b = scratch("shard2");
+  ASSERT_EQ(campaign(a, "--jobs 1 --shard 1/2"), 0) << slurp(a.string() + ".err");
+  ASSERT_EQ(campaign(b, "--jobs 1 --shard 2/2"), 0) << slurp(b.string() + ".err");
+  Rows ra = rows_of(a / "runs.csv");
+  const Rows rb = rows_of(b / "runs.csv");
+  EXPECT_EQ(ra.header, reference().header);
+  EXPECT_EQ(rb.header, reference().header);
+  EXPECT_EQ(ra.count + rb.count, 12u);
+  for (const auto& [run, row] : rb.by_run) EXPECT_TRUE(ra.by_run.emplace(run, row).second);
+  EXPECT_EQ(ra.by_run, reference().by_run);
+}
+
+TEST(CliCampaign, MpirunWithTwoProcessesGivesTheSameRows) {
+#ifndef CDPR_MPIEXEC
+  GTEST_SKIP() << "cdpr built without MPI";
+#else
+  const fs::path out = scratch("mpi");
+  const std::string root = ::geteuid() == 0 ? "--allow-run-as-root " : "";
+  ASSERT_EQ(
+      campaign(out, "", std::string("'") + CDPR_MPIEXEC + "' " + root + "--oversubscribe -n 2 "), 0)
+      << slurp(out.string() + ".err");
+  const Rows r = rows_of(out / "runs.csv");
+  EXPECT_EQ(r.count, 12u);
+  EXPECT_EQ(r.by_run, reference().by_run);
+  // Both ranks ran runs (rank 0 computes too, beside handing them out).
+  const std::string timing = slurp(out / "timing.csv");
+  EXPECT_NE(timing.find(",rank1\n"), std::string::npos) << timing;
+#endif
+}
+
+TEST(CliCampaign, ARowEqualsTheSingleRunOfItsVariant) {
+  const fs::path out = scratch("run5");
+  ASSERT_EQ(campaign(out, "--run 5"), 0) << slurp(out.string() + ".err");
+  const std::vector<std::string> row = lines(slurp(out / "row.csv"));
+  ASSERT_EQ(row.size(), 2u);
+  EXPECT_EQ(row[0], reference().header);
+  EXPECT_EQ(row[1], reference().by_run.at(5));
+  // And `cdpr simulate` on the variant's scenario gives the metrics of the row, to the bit.
+  const fs::path sim = scratch("run5_simulate");
+  const std::vector<std::string> header_cells = [&] {
+    std::vector<std::string> cells;
+    std::stringstream s(row[0]);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    return cells;
+  }();
+  std::vector<std::string> cells;
+  {
+    std::stringstream s(row[1]);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+  }
+  ASSERT_EQ(
+      shell(std::string("'") + CDPR_CLI_PATH + "' simulate '" + (out / "scenario.yaml").string() +
+            "' --controller " + cells[1] + " --quiet --out '" + sim.string() + "'"),
+      0);
+  const auto metrics = nlohmann::json::parse(slurp(sim / "metrics.json"));
+  const auto from_run = nlohmann::json::parse(slurp(out / "metrics.json"));
+  for (std::size_t i = 0; i < header_cells.size(); ++i) {
+    const std::string& h = header_cells[i];
+    if (!metrics.contains(h) || !metrics[h].is_number()) continue;
+    EXPECT_EQ(std::stod(cells[i]), metrics[h].get<double>()) << h;
+    EXPECT_EQ(from_run[h].get<double>(), metrics[h].get<double>()) << h;
+  }
+}
+
+TEST(CliCampaign, SigkillThenResumeLosesAndRepeatsNothing) {
+  const fs::path out = scratch("killed");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cli = CDPR_CLI_PATH, file = campaign_file(), dir = out.string();
+    ::execl(cli.c_str(), cli.c_str(), "campaign", file.c_str(), "--out", dir.c_str(), "--jobs", "1",
+            "--quiet", "--no-figures", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill it once a few runs are stored, in the middle of the campaign.
+  for (int i = 0; i < 3000 && lines(slurp(out / "runs.csv")).size() < 4; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  // A torn last line, as a kill during the write leaves it.
+  std::ofstream(out / "runs.csv", std::ios::app) << "11,smc,2,0.4";
+  const Rows before = rows_of(out / "runs.csv");
+  const std::size_t finished = before.count - 1;  // without the torn line
+  ASSERT_GE(finished, 3u);
+  ASSERT_LT(finished, 12u) << "the campaign ended before the kill: make it longer";
+  const std::size_t timing_before = lines(slurp(out / "timing.csv")).size();
+
+  ASSERT_EQ(campaign(out, "--jobs 2 --resume"), 0) << slurp(out.string() + ".err");
+  const Rows after = rows_of(out / "runs.csv");
+  EXPECT_EQ(after.count, 12u);  // no duplicate, nothing missing
+  EXPECT_EQ(after.by_run, reference().by_run);
+  // The resumed session ran exactly the runs that had no complete row.
+  const std::vector<std::string> timing = lines(slurp(out / "timing.csv"));
+  std::set<long> rerun;
+  for (std::size_t i = timing_before; i < timing.size(); ++i) rerun.insert(std::stol(timing[i]));
+  EXPECT_EQ(rerun.size(), 12u - finished);
+  for (const auto& [run, row] : before.by_run)
+    if (row.find(",completed,") != std::string::npos) EXPECT_EQ(rerun.count(run), 0u) << run;
+}
+
+TEST(CliCampaign, BadArgumentsAndFilesFailWithOneLineBeforeAnythingRuns) {
+  const fs::path out = scratch("bad");
+  EXPECT_EQ(campaign(out, "--shard 3/2"), 2);
+  const std::string err = slurp(out.string() + ".err");
+  EXPECT_NE(err.find("--shard"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out / "runs.csv"));
+  EXPECT_EQ(campaign(out, "--run 12"), 2);
+  EXPECT_NE(slurp(out.string() + ".err").find("--run"), std::string::npos);
+}
+
+}  // namespace
