@@ -110,10 +110,12 @@ def distributions_figure(rows, controllers, directory):
     rates = [100.0 * sum(1 for r in rows if r["controller"] == c and r["status"] != "completed")
              / max(1, sum(1 for r in rows if r["controller"] == c)) for c in controllers]
     axes[-1].bar(controllers, rates, color=COLOURS[: len(controllers)], alpha=0.8)
+    for i, rate in enumerate(rates):
+        axes[-1].text(i, rate + 2, f"{rate:.0f} %", ha="center", fontsize=9)
     axes[-1].set_ylim(0, 100)
     axes[-1].set_ylabel("failure rate [%]")
     axes[-1].set_title("runs not completed")
-    figure.suptitle(f"{len(rows)} runs per controller and metric")
+    figure.suptitle(f"{len(rows)} runs over {len(controllers)} controllers")
     figure.tight_layout()
     return save(figure, directory, "campaign_distributions")
 
