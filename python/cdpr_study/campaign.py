@@ -121,8 +121,17 @@ def distributions_figure(rows, controllers, directory):
 
 
 def versus_figure(rows, controllers, varied, directory):
-    figure, axes = plt.subplots(1, len(varied), figsize=(4.2 * len(varied), 3.6), squeeze=False)
-    for axis, column in zip(axes[0], varied):
+    """One panel per quantity that takes more than one value (a constant shows nothing)."""
+    varied = [v for v in varied if len({r[v] for r in rows}) > 1]
+    if not varied:
+        return None
+    columns = min(3, len(varied))
+    lines = (len(varied) + columns - 1) // columns
+    figure, axes = plt.subplots(lines, columns, figsize=(4.4 * columns, 3.4 * lines),
+                                squeeze=False)
+    for axis in axes.flat[len(varied):]:
+        axis.set_visible(False)
+    for axis, column in zip(axes.flat, varied):
         values = [r[column] for r in rows]
         numeric = all(math.isfinite(number(v)) for v in values)
         labels = sorted(set(values), key=lambda v: (number(v), v)) if not numeric else None
@@ -172,8 +181,9 @@ def run(directory):
     rows, varied = read_runs(directory)
     controllers = controllers_of(rows)
     figures = [distributions_figure(rows, controllers, directory)]
-    if varied:
-        figures.append(versus_figure(rows, controllers, varied, directory))
+    versus = versus_figure(rows, controllers, varied, directory)
+    if versus:
+        figures.append(versus)
     path = os.path.join(directory, "summary.md")
     write_atomic(path, summary(rows, controllers, varied, figures))
     return path
