@@ -125,9 +125,11 @@ TEST(CliCampaign, MpirunWithTwoProcessesGivesTheSameRows) {
   const Rows r = rows_of(out / "runs.csv");
   EXPECT_EQ(r.count, 12u);
   EXPECT_EQ(r.by_run, reference().by_run);
-  // Both ranks ran runs (rank 0 computes too, beside handing them out).
+  // The MPI driver ran them (its workers are ranks, the pool's are threads). Which rank ran how
+  // many depends on when each started: not checked.
   const std::string timing = slurp(out / "timing.csv");
-  EXPECT_NE(timing.find(",rank1\n"), std::string::npos) << timing;
+  EXPECT_NE(timing.find(",rank0\n"), std::string::npos) << timing;
+  EXPECT_EQ(timing.find(",thread"), std::string::npos) << timing;
 #endif
 }
 
@@ -199,8 +201,11 @@ TEST(CliCampaign, SigkillThenResumeLosesAndRepeatsNothing) {
   std::set<long> rerun;
   for (std::size_t i = timing_before; i < timing.size(); ++i) rerun.insert(std::stol(timing[i]));
   EXPECT_EQ(rerun.size(), 12u - finished);
-  for (const auto& [run, row] : before.by_run)
-    if (row.find(",completed,") != std::string::npos) EXPECT_EQ(rerun.count(run), 0u) << run;
+  for (const auto& [run, row] : before.by_run) {
+    if (row.find(",completed,") != std::string::npos) {
+      EXPECT_EQ(rerun.count(run), 0u) << run;
+    }
+  }
 }
 
 TEST(CliCampaign, BadArgumentsAndFilesFailWithOneLineBeforeAnythingRuns) {
