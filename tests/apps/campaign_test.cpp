@@ -120,7 +120,11 @@ TEST(CliCampaign, MpirunWithTwoProcessesGivesTheSameRows) {
   const fs::path out = scratch("mpi");
   const std::string root = ::geteuid() == 0 ? "--allow-run-as-root " : "";
   ASSERT_EQ(
-      campaign(out, "", std::string("'") + CDPR_MPIEXEC + "' " + root + "--oversubscribe -n 2 "), 0)
+      // OpenMPI keeps allocations until exit: LeakSanitizer (the sanitizer build) would fail ranks.
+      campaign(out, "",
+               std::string("ASAN_OPTIONS=detect_leaks=0 '") + CDPR_MPIEXEC + "' " + root +
+                   "--oversubscribe -n 2 "),
+      0)
       << slurp(out.string() + ".err");
   const Rows r = rows_of(out / "runs.csv");
   EXPECT_EQ(r.count, 12u);
