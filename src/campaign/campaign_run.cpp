@@ -79,6 +79,10 @@ CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions
   // Opens DIR (rank 0 / the only process) and lists what this session must run.
   auto open_store = [&] {
     store = std::make_unique<ResultsStore>(options.out_dir, campaign, options.resume);
+    // An earlier session's summary must not pass for this one's if the figures fail this time.
+    std::error_code ignored;
+    for (const char* stale : {"summary.md", "campaign_distributions.png", "campaign_versus.png"})
+      fs::remove(fs::path(options.out_dir) / stale, ignored);
     recorder = std::make_unique<Recorder>(*store, options, part.size());
     std::vector<std::size_t> pending;
     std::size_t already = 0;
