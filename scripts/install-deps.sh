@@ -13,6 +13,7 @@ packages=(
   python3 python3-matplotlib python3-numpy   # figures of `cdpr compare`
   libjs-three                    # three.js, inlined into replay.html at build time
   chromium nodejs                # the replay page's test in a headless browser
+  openmpi-bin libopenmpi-dev     # `cdpr campaign` under mpirun/srun (the MPI driver is optional)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -70,6 +70,9 @@ if(CDPR_BUILD_APPS)
     target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_CLI_PATH="$<TARGET_FILE:cdpr_cli>"
                                CDPR_VERSION_EXPECTED="${PROJECT_VERSION}")
     add_dependencies(cdpr_apps_tests cdpr_cli)
+    if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+      target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    endif()
   endif()
 endif()
 

@@ -56,6 +56,17 @@ struct LadderArgs {
 };
 int run_ladder(const LadderArgs& args);
 
+struct CampaignArgs {
+  std::string campaign, out;
+  int jobs = 0;  // 0: every core
+  bool resume = false;
+  std::string shard;   // "I/K" or empty
+  long long run = -1;  // >= 0: only that run, with its full outputs
+  bool quiet = false;
+  bool figures = true;
+};
+int run_campaign(const CampaignArgs& args);
+
 }  // namespace cdpr::cli
 
 namespace cdpr::io {
