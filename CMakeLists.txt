@@ -87,6 +87,24 @@ if(CDPR_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps)
 endif()
+# The Python module `cdpr` (bindings/python), for Debian's /usr/bin/python3: on by default when
+# pybind11 and the Python headers are found. Off under the sanitizers (a plain interpreter cannot
+# load an ASan-instrumented module).
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the cdpr module is built for")
+set(cdpr_python_default OFF)
+if(NOT CDPR_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(cdpr_python_default ON)
+  endif()
+endif()
+option(CDPR_BUILD_PYTHON "Build the cdpr Python module (needs pybind11-dev and python3-dev)"
+       ${cdpr_python_default})
+if(CDPR_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
+
 if(CDPR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

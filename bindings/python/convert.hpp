@@ -1,0 +1,40 @@
+#pragma once
+// Checked conversions from what a Python user passes to the library's types: a wrong type raises
+// TypeError, a wrong shape or a non-finite number ValueError, so nothing reaches the library that
+// it would reject as a programming error (or crash on).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "cdpr/core/types.hpp"
+
+namespace cdpr::python {
+
+namespace py = pybind11;
+
+//! A 1-D array of exactly `size` finite numbers (a list, tuple or numpy array) named `what` in
+//! the error message.
+VectorX to_vector(const py::handle& value, Eigen::Index size, const char* what);
+
+//! The same, as a pose [x y z roll pitch yaw] (m, rad) or a twist [ṗ; ω] (m/s, rad/s).
+PoseVector to_pose(const py::handle& value, const char* what = "pose");
+TwistVector to_twist(const py::handle& value, const char* what = "twist");
+
+//! A finite number named `what`.
+double to_finite(const py::handle& value, const char* what);
+
+//! A numpy copy of an Eigen vector (1-D) or matrix (2-D).
+template <class Derived>
+py::array_t<double> to_numpy(const Eigen::MatrixBase<Derived>& m) {
+  if constexpr (Derived::ColsAtCompileTime == 1) {
+    py::array_t<double> out(m.size());
+    for (Eigen::Index i = 0; i < m.size(); ++i) out.mutable_at(i) = m(i);
+    return out;
+  } else {
+    py::array_t<double> out({m.rows(), m.cols()});
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index j = 0; j < m.cols(); ++j) out.mutable_at(i, j) = m(i, j);
+    return out;
+  }
+}
+
+}  // namespace cdpr::python

@@ -1,0 +1,66 @@
+// simulate(): io::run_scenario, exactly what `cdpr simulate` runs, without the GIL (a thread pool
+// of runs uses every core) and stoppable by Ctrl-C.
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "cdpr/io/results.hpp"
+#include "cdpr/io/study.hpp"
+
+namespace cdpr::python {
+
+namespace {
+
+//! Thrown out of the loop when Python has a pending signal (its exception is already set).
+struct Interrupted {};
+
+//! Every 20 ms of wall time, takes the GIL and lets Python run its signal handlers: Ctrl-C
+//! (KeyboardInterrupt) unwinds the run. Only the main thread sees signals; elsewhere this is a
+//! cheap no-op check.
+class SignalObserver final : public sim::TickObserver {
+ public:
+  void on_tick(const sim::Tick& tick) override {
+    if (tick.wall_seconds < next_check_s_) return;
+    next_check_s_ = tick.wall_seconds + 0.02;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw Interrupted{};
+  }
+
+ private:
+  double next_check_s_ = 0.02;
+};
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  m.def(
+      "run_scenario",
+      [](const Scenario& s, const std::string& controller) {
+        const io::Scenario scenario = *s.data;  // edits from another thread cannot race the run
+        std::string metrics, timeseries;
+        try {
+          py::gil_scoped_release release;
+          SignalObserver signals;
+          io::RunOptions options;
+          options.observers.push_back(&signals);
+          const io::RunOutput run = io::run_scenario(scenario, controller, options);
+          metrics = io::metrics_json(run.metrics, run.result, run.controller);
+          timeseries = io::timeseries_csv(run.result.record);
+        } catch (const Interrupted&) {
+          throw py::error_already_set();
+        }
+        return py::make_tuple(metrics, timeseries);
+      },
+      py::arg("scenario"), py::arg("controller"),
+      "Runs the scenario with the named controller; returns the texts of metrics.json and\n"
+      "timeseries.csv (cdpr.simulate() turns them into a Run).");
+  m.def(
+      "controller_names",
+      [] {
+        std::vector<std::string> names;
+        for (const io::ControllerEntry& e : io::controller_registry()) names.emplace_back(e.name);
+        return names;
+      },
+      "Every controller cdpr knows, in the paper's order.");
+}
+
+}  // namespace cdpr::python
