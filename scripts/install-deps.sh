@@ -9,7 +9,7 @@ packages=(
   coinor-libipopt-dev            # independent QP solver, for the cross-check tests only
   clang libclang-rt-14-dev       # libFuzzer target of the YAML loaders
   python3 python3-matplotlib python3-numpy   # figures of `cdpr compare`
-  pybind11-dev python3-dev python3-pytest    # the Python module `cdpr` and its tests
+  pybind11-dev python3-dev python3-pytest python3-yaml  # the Python module `cdpr`, its tests
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -61,3 +61,23 @@ add_test(NAME cdpr_study_python
 set_tests_properties(cdpr_study_python PROPERTIES
   ENVIRONMENT "PYTHONPATH=${CDPR_PYTHON_SOURCE_DIR};MPLBACKEND=Agg"
   LABELS "python;slow" TIMEOUT 900)
+
+# The Python module `cdpr` (bindings/python): pytest cross-checks against the CLI, and the
+# examples of examples/python run as they are. Debian's python3-pytest runs under /usr/bin/python3.
+if(CDPR_BUILD_PYTHON AND CDPR_BUILD_APPS)
+  set(python_env "PYTHONPATH=${CDPR_PYTHON_BUILD_DIR}:${CMAKE_CURRENT_SOURCE_DIR}/bindings/python"
+                 "CDPR_CLI=$<TARGET_FILE:cdpr_cli>" "MPLBACKEND=Agg")
+  add_test(NAME cdpr_python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/bindings/python)
+  set_tests_properties(cdpr_python_module PROPERTIES ENVIRONMENT "${python_env}"
+                       LABELS python TIMEOUT 300)
+  file(GLOB python_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/python/*.py)
+  foreach(example ${python_examples})
+    get_filename_component(example_name ${example} NAME_WE)
+    add_test(NAME cdpr_python_example_${example_name} COMMAND ${Python3_EXECUTABLE} ${example}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cdpr_python_example_${example_name} PROPERTIES
+                         ENVIRONMENT "${python_env}" LABELS python TIMEOUT 120)
+  endforeach()
+endif()
