@@ -1,0 +1,99 @@
+"""Type stubs of the native module cdpr._cdpr (use the package `cdpr`). SI units: m, rad, s, N."""
+from typing import Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike6 = Union[Sequence[float], npt.NDArray[np.float64]]
+Array = npt.NDArray[np.float64]
+
+class InputError(ValueError):
+    """Bad input (file, field, value, expectation): the CLI's one-line message."""
+
+class Robot:
+    name: str
+    num_cables: int
+    mass: float  # kg
+    gravity: float  # m/s²
+    tension_min: Array  # N, (m,)
+    tension_max: Array  # N, (m,)
+    anchors: Array  # drawing points, world frame, m, (3, m)
+    attachments: Array  # attachment points, platform frame, m, (3, m)
+    def inspect(self, pose: ArrayLike6) -> dict:
+        """`cdpr inspect` at pose [x y z roll pitch yaw] (m, rad); arrays as numpy arrays."""
+    def inspect_json(self, pose: ArrayLike6) -> str: ...
+    def lengths(self, pose: ArrayLike6) -> Array:
+        """Cable lengths, m, (m,)."""
+    def unit_vectors(self, pose: ArrayLike6) -> Array:
+        """Attachment → drawing point unit vectors, world frame, (3, m)."""
+    def wrench_matrix(self, pose: ArrayLike6) -> Array:
+        """W(x), (6, m): the platform wrench of tensions τ is W·τ (N, N·m)."""
+    def mass_matrix(self, pose: ArrayLike6) -> Array:
+        """M(x) about the reference point, world frame, (6, 6)."""
+    def coriolis_matrix(self, pose: ArrayLike6, twist: ArrayLike6) -> Array:
+        """C(x, ẋ), (6, 6); twist [ṗ; ω] in m/s, rad/s."""
+    def coriolis_wrench(self, pose: ArrayLike6, twist: ArrayLike6) -> Array:
+        """C(x, ẋ)·ẋ, N and N·m, (6,)."""
+    def gravity_wrench(self, pose: ArrayLike6) -> Array:
+        """g(x), N and N·m, (6,)."""
+    def static_tensions(self, pose: ArrayLike6) -> tuple[Array, str]:
+        """Tensions (N, (m,)) holding the platform at rest, and the distributor's case."""
+
+class Scenario:
+    path: str
+    robot_path: str
+    robot: Robot
+    controllers: list[str]
+    has_plant: bool
+    control_period: float  # s
+    duration: float  # s, editable
+    substeps: int  # editable
+    start: Array  # pose, editable
+    goal: Array  # pose, editable
+    hold: float  # s, editable
+    mpc_horizon: int | None  # editable when the scenario has an MPC
+    def copy(self) -> Scenario: ...
+
+class State:
+    """Measured state: pose [x y z roll pitch yaw] (m, rad), twist [ṗ; ω] (m/s, rad/s)."""
+    def __init__(self, pose: ArrayLike6, twist: ArrayLike6 = ...) -> None: ...
+    pose: Array
+    twist: Array
+    cable_length_changes: Array  # m, empty without winches
+    cable_length_change_rates: Array  # m/s
+
+class Trajectory:
+    duration: float  # s
+    def sample(self, t: float) -> dict:
+        """{'pose', 'velocity', 'acceleration'} at t (s)."""
+
+class Controller:
+    name: str
+    control_period: float  # s
+    diagnostics: dict
+    def reset(self, t0: float, state: State, reference: Trajectory) -> None: ...
+    def step(self, t: float, state: State, reference: Trajectory) -> Array:
+        """Tensions (N, (m,)) to hold over [t, t + T)."""
+
+class Plant:
+    pose: Array  # true pose, m and rad
+    twist: Array  # true twist, m/s and rad/s
+    cable_tensions: Array  # N at the platform (elastic cables), else empty
+    control_period: float  # s
+    substeps: int
+    def reset(self) -> State:
+        """At rest at the trajectory's start; the first measured state."""
+    def measure(self, t: float) -> State:
+        """The state the controller gets at tick t (s); once per tick."""
+    def advance(self, t: float, tensions: ArrayLike6) -> None:
+        """Holds the tension command (N, (m,)) over [t, t + T)."""
+
+def load_robot(path: str) -> Robot: ...
+def parse_robot(text: str, name: str = ...) -> Robot: ...
+def load_scenario(path: str) -> Scenario: ...
+def parse_scenario(text: str, name: str = ..., base_dir: str = ...) -> Scenario: ...
+def make_trajectory(scenario: Scenario) -> Trajectory: ...
+def make_controller(scenario: Scenario, name: str) -> Controller: ...
+def make_plant(scenario: Scenario) -> Plant: ...
+def run_scenario(scenario: Scenario, controller: str) -> tuple[str, str]: ...
+def controller_names() -> list[str]: ...
