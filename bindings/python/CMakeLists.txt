@@ -7,12 +7,15 @@ set(CDPR_PYTHON_MODULE_INSTALL_DIR
     ${CMAKE_INSTALL_LIBDIR}/python3.${Python3_VERSION_MINOR}/dist-packages
     CACHE STRING "Where cmake --install puts the cdpr Python package (relative to the prefix)")
 
-pybind11_add_module(cdpr_python MODULE
+# NO_EXTRAS: no LTO (the serial LTO link costs minutes on a shared 2-core machine, for a module
+# whose work happens in the static libraries anyway).
+pybind11_add_module(cdpr_python MODULE NO_EXTRAS
   module.cpp convert.cpp robot.cpp scenario.cpp loop.cpp run.cpp)
 set_target_properties(cdpr_python PROPERTIES
   OUTPUT_NAME _cdpr
   LIBRARY_OUTPUT_DIRECTORY ${CDPR_PYTHON_BUILD_DIR}/cdpr)
 target_link_libraries(cdpr_python PRIVATE cdpr::cdpr)
+set_target_properties(cdpr_python PROPERTIES CXX_VISIBILITY_PRESET hidden)
 cdpr_set_warnings(cdpr_python)
 
 set(package_files __init__.py __init__.pyi _cdpr.pyi timeseries.py py.typed)
