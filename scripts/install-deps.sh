@@ -14,6 +14,7 @@ packages=(
   libjs-three                    # three.js, inlined into replay.html at build time
   chromium nodejs                # the replay page's test in a headless browser
   openmpi-bin libopenmpi-dev     # `cdpr campaign` under mpirun/srun (the MPI driver is optional)
+  pybind11-dev python3-dev python3-pytest python3-yaml  # the Python module `cdpr`, its tests
 )
 missing=()
 for p in "${packages[@]}"; do
