@@ -88,6 +88,10 @@ ReplayRun replay_run(const RunOutput& run) {
   ReplayRun replay;
   replay.controller = run.controller;
   replay.result = &run.result;
+  // With elastic cables or winches the page shows the tension in each cable at the platform
+  // (what the platform feels), not the controller's command.
+  if (run.result.record.has_cable_tensions)
+    replay.cable_tensions = &run.result.record.cable_tensions;
   return replay;
 }
 
