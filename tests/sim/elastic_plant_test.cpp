@@ -87,7 +87,7 @@ TEST(ElasticPlant, AtRestTheCableTensionsHoldTheWeight) {
 TEST(ElasticPlant, FreeDrumFollowsTheFirstOrderResponse) {
   // No gravity and no tension: a drum paying out under a constant torque against viscous friction,
   // J·θ̈ = u − b·θ̇, has θ̇(t) = (u/b)·(1 − exp(−b·t/J)); its cable goes slack and stays so.
-  model::RobotDescription d = test::hephaestus_standin_description();
+  model::RobotDescription d = test::standin_description();
   d.gravity = 0.0;
   for (auto& c : d.cables) c.tension_min = 0.0;
   const model::RobotModel model(d);
