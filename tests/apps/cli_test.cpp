@@ -298,6 +298,8 @@ TEST(CliSimulate, ADisturbanceAfterTheRunsEndIsRefusedNamingIt) {
   EXPECT_NE(o.err.find("disturbances[1].start"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("run's end"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(d / "out" / "metrics.json"));
+}
+
 // `cdpr workspace`: the contract's columns and keys, one row per grid pose, and `feasible` the
 // same answer as `cdpr inspect` at the same pose (the pose strings of the CSV passed back as-is).
 std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
