@@ -17,7 +17,7 @@ namespace cdpr::python {
 namespace {
 
 struct Trajectory {
-  std::shared_ptr<const trajectory::LineTrajectory> line;
+  std::shared_ptr<const trajectory::Trajectory> line;  //!< the scenario's reference (any form)
 };
 
 //! A controller with its output buffers, so step() allocates nothing in C++.
@@ -35,7 +35,7 @@ class Plant {
   explicit Plant(const io::Scenario& scenario)
       : controllers_robot_(scenario.robot),
         config_(scenario.simulation),
-        start_(trajectory::LineTrajectory(scenario.trajectory).sample(0.0)) {
+        start_(scenario.make_reference()->sample(0.0)) {
     if (scenario.plant) {
       as_built_ = std::make_unique<sim::RobotAsBuilt>(*scenario.plant, scenario.robot,
                                                       config_.control_period);
@@ -153,10 +153,7 @@ void bind_loop(py::module_& m) {
           },
           py::arg("t"), "pose (m, rad), velocity [ṗ; ω] and acceleration at time t (s).");
   m.def(
-      "make_trajectory",
-      [](const Scenario& s) {
-        return Trajectory{std::make_shared<const trajectory::LineTrajectory>(s.data->trajectory)};
-      },
+      "make_trajectory", [](const Scenario& s) { return Trajectory{s.data->make_reference()}; },
       py::arg("scenario"), "The scenario's reference trajectory (as it is now).");
 
   py::class_<Controller>(m, "Controller",

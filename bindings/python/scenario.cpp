@@ -11,6 +11,19 @@ namespace {
 
 io::Scenario& edit(Scenario& s) { return *s.data; }
 
+// The trajectory fields (start, goal, hold) of a straight-line scenario; the planned reference is
+// dropped so that the next run plans the edited line. Waypoints and recorded CSVs are edited in
+// their files.
+io::Scenario& edit_line(Scenario& s, const char* what) {
+  io::Scenario& scenario = *s.data;
+  if (!scenario.waypoints.empty() || !scenario.trajectory_csv.empty())
+    throw py::value_error(std::string(what) +
+                          ": only a start/goal trajectory can be edited here; this scenario's "
+                          "trajectory is given as waypoints or a CSV (edit its file)");
+  scenario.reference = nullptr;
+  return scenario;
+}
+
 double positive(const py::handle& value, const char* what) {
   const double v = to_finite(value, what);
   if (!(v > 0.0)) throw py::value_error(std::string(what) + ": expected a positive number");
@@ -41,7 +54,7 @@ void bind_scenario(py::module_& m) {
           "duration",
           [](const Scenario& s) {
             const double d = s.data->simulation.duration;
-            return d < 0.0 ? trajectory::LineTrajectory(s.data->trajectory).duration() : d;
+            return d < 0.0 ? s.data->make_reference()->duration() : d;
           },
           [](Scenario& s, const py::handle& v) {
             edit(s).simulation.duration = positive(v, "duration");
@@ -56,18 +69,22 @@ void bind_scenario(py::module_& m) {
           "RK4 steps of the plant per control period (at least)")
       .def_property(
           "start", [](const Scenario& s) { return to_numpy(s.data->trajectory.start); },
-          [](Scenario& s, const py::handle& v) { edit(s).trajectory.start = to_pose(v, "start"); },
+          [](Scenario& s, const py::handle& v) {
+            edit_line(s, "start").trajectory.start = to_pose(v, "start");
+          },
           "trajectory start pose [x y z roll pitch yaw], m and rad")
       .def_property(
           "goal", [](const Scenario& s) { return to_numpy(s.data->trajectory.goal); },
-          [](Scenario& s, const py::handle& v) { edit(s).trajectory.goal = to_pose(v, "goal"); },
+          [](Scenario& s, const py::handle& v) {
+            edit_line(s, "goal").trajectory.goal = to_pose(v, "goal");
+          },
           "trajectory goal pose [x y z roll pitch yaw], m and rad")
       .def_property(
           "hold", [](const Scenario& s) { return s.data->trajectory.hold; },
           [](Scenario& s, const py::handle& v) {
             const double h = to_finite(v, "hold");
             if (h < 0.0) throw py::value_error("hold: expected a number >= 0");
-            edit(s).trajectory.hold = h;
+            edit_line(s, "hold").trajectory.hold = h;
           },
           "s at the goal after arrival")
       .def_property(
