@@ -10,8 +10,12 @@ bash scripts/install-deps.sh
 jobs=$(nproc)
 # Each stage's header says how long the run has taken so far (CI's budget is 25 min on 2 cores).
 stage() { echo "== $1 (at $((SECONDS / 60))m$((SECONDS % 60))s)"; }
-# ccache: the shared-library tree below compiles exactly what the Release tree compiled.
+# ccache: the shared-library tree below compiles exactly what the Release tree compiled. Paths are
+# hashed relative to the clone (and not the build folder), so a clone elsewhere on a machine that
+# has built cdpr before reuses that work; precompiled headers are cached too.
 ccache=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+export CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
 
 stage "Release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCDPR_WARNINGS_AS_ERRORS=ON "${ccache[@]}" \
