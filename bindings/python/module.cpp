@@ -9,4 +9,5 @@ PYBIND11_MODULE(_cdpr, m) {
   cdpr::python::bind_scenario(m);
   cdpr::python::bind_loop(m);
   cdpr::python::bind_run(m);
+  cdpr::python::bind_analysis(m);
 }

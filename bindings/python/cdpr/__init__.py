@@ -24,19 +24,22 @@ from ._cdpr import (  # noqa: F401  (re-exported)
     Scenario,
     State,
     Trajectory,
+    capacity_margin,
     controller_names,
+    import_caspr,
     load_robot,
     load_scenario,
     make_controller,
     make_plant,
     make_trajectory,
+    workspace,
 )
 from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
     "Controller", "InputError", "Plant", "Robot", "Run", "Scenario", "State", "Trajectory",
-    "controller_names", "load_robot", "load_scenario", "make_controller", "make_plant",
-    "make_trajectory", "robot_from_dict", "scenario_from_dict", "simulate",
+    "capacity_margin", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
+    "make_trajectory", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
 
 # The inspect keys whose values are arrays (the rest are a name, numbers and flags).

@@ -13,12 +13,15 @@ from ._cdpr import (
     Scenario as Scenario,
     State as State,
     Trajectory as Trajectory,
+    capacity_margin as capacity_margin,
     controller_names as controller_names,
+    import_caspr as import_caspr,
     load_robot as load_robot,
     load_scenario as load_scenario,
     make_controller as make_controller,
     make_plant as make_plant,
     make_trajectory as make_trajectory,
+    workspace as workspace,
 )
 
 class Run:

@@ -97,3 +97,16 @@ def make_controller(scenario: Scenario, name: str) -> Controller: ...
 def make_plant(scenario: Scenario) -> Plant: ...
 def run_scenario(scenario: Scenario, controller: str) -> tuple[str, str]: ...
 def controller_names() -> list[str]: ...
+
+def capacity_margin(robot: Robot, pose: npt.ArrayLike, moment_length: float = 1.0,
+                    external_wrench_min: npt.ArrayLike | None = None,
+                    external_wrench_max: npt.ArrayLike | None = None) -> dict[str, Any]:
+    """Capacity margin (N) at a pose (hyperplane shifting), as `cdpr workspace`: keys
+    capacity_margin, feasible, facets, nearest_facet_cables (1-based)."""
+def workspace(robot: Robot, box: npt.ArrayLike, step: float,
+              orientation: npt.ArrayLike | None = None, threads: int = 0) -> dict[str, Any]:
+    """The workspace grid of `cdpr workspace`: pose (n, 6), feasible, capacity_margin (N),
+    min_static_tension, max_static_tension (N) in workspace.csv's order; poses, feasible_count,
+    volume (m^3)."""
+def import_caspr(bodies: str, cables: str, cable_set: str = "") -> Robot:
+    """A robot from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""
