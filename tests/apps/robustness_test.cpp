@@ -17,11 +17,13 @@
 #include <vector>
 
 #include "support/paths.hpp"
+#include "support/short_loops.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-constexpr int kTimeoutSeconds = 60;
+// A whole closed loop through the CLI takes seconds in Release and minutes under the sanitizers.
+constexpr int kTimeoutSeconds = cdpr::test::kShortLoops ? 400 : 60;
 constexpr int kTimedOut = 124;  // coreutils timeout(1)
 
 struct Output {
