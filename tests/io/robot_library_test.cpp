@@ -5,10 +5,11 @@
 
 #include <string>
 
+#include "cdpr/analysis/preflight.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
-#include "cdpr/analysis/preflight.hpp"
 #include "support/paths.hpp"
+#include "support/short_loops.hpp"
 
 namespace cdpr::io {
 namespace {
@@ -25,7 +26,9 @@ struct LibraryCase {
 class RobotLibrary : public ::testing::TestWithParam<LibraryCase> {};
 
 TEST_P(RobotLibrary, EveryControllerCompletesWithSmallErrors) {
-  const Scenario scenario = load_scenario(scenario_path(GetParam().scenario));
+  Scenario scenario = load_scenario(scenario_path(GetParam().scenario));
+  // Under the sanitizers the same loops run for their first second only.
+  scenario.simulation.duration = test::loop_seconds(-1.0, 1.0);
   const analysis::PreflightReport preflight =
       analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
   EXPECT_NE(preflight.verdict, analysis::PreflightVerdict::refused) << preflight.summary();
@@ -51,14 +54,17 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, RobotLibrary,
 // At each waypoint's arrival time the platform is on the waypoint and at rest (to the MPC's
 // tracking error), not only the reference.
 TEST(RobotLibrary, CarocaPassesThroughEveryWaypointAtRest) {
-  const Scenario scenario = load_scenario(scenario_path("caroca"));
+  Scenario scenario = load_scenario(scenario_path("caroca"));
   ASSERT_EQ(scenario.waypoints.size(), 4U);
+  const std::vector<double> arrivals = scenario.make_reference()->knot_times();
+  ASSERT_EQ(arrivals.size(), 4U);
+  // Under the sanitizers the run stops just after the second arrival (the first two are checked).
+  const std::size_t checked = test::kShortLoops ? 2 : arrivals.size();
+  if (test::kShortLoops) scenario.simulation.duration = arrivals[1] + 0.01;
   const RunOutput run = run_scenario(scenario, "mpc");
   ASSERT_EQ(run.result.status, sim::SimulationStatus::completed);
   const sim::Record& record = run.result.record;
-  const std::vector<double> arrivals = scenario.make_reference()->knot_times();
-  ASSERT_EQ(arrivals.size(), 4U);
-  for (std::size_t k = 0; k < arrivals.size(); ++k) {
+  for (std::size_t k = 0; k < checked; ++k) {
     // The control sample nearest the arrival.
     std::size_t best = 0;
     for (std::size_t i = 0; i < record.time.size(); ++i)
