@@ -42,6 +42,13 @@ model::CableState cables_at(const Robot& robot, const py::handle& x) {
   return cables;
 }
 
+// M and g only (what the static problems need), at a pose.
+model::DynamicsTerms mass_and_gravity_at(const Robot& robot, const py::handle& x) {
+  model::DynamicsTerms terms;
+  model::compute_mass_and_gravity(*robot.model, pose_of(x), terms);
+  return terms;
+}
+
 model::DynamicsTerms dynamics_at(const Robot& robot, const py::handle& x, const py::handle& twist) {
   model::DynamicsTerms terms;
   model::compute_dynamics(*robot.model, pose_of(x), to_twist(twist), terms);
@@ -96,9 +103,7 @@ void bind_robot(py::module_& m) {
       .def(
           "mass_matrix",
           [](const Robot& r, const py::handle& x) {
-            model::DynamicsTerms terms;
-            model::compute_mass_and_gravity(*r.model, pose_of(x), terms);
-            return to_numpy(terms.mass_matrix);
+            return to_numpy(mass_and_gravity_at(r, x).mass_matrix);
           },
           py::arg("pose"), "Mass matrix M(x) about the reference point, world frame, (6, 6).")
       .def(
@@ -117,19 +122,14 @@ void bind_robot(py::module_& m) {
       .def(
           "gravity_wrench",
           [](const Robot& r, const py::handle& x) {
-            model::DynamicsTerms terms;
-            model::compute_mass_and_gravity(*r.model, pose_of(x), terms);
-            return to_numpy(terms.gravity_wrench);
+            return to_numpy(mass_and_gravity_at(r, x).gravity_wrench);
           },
           py::arg("pose"), "Gravity wrench g(x) at the reference point, N and N·m, shape (6,).")
       .def(
           "static_tensions",
           [](const Robot& r, const py::handle& x) {
-            const model::PlatformPose pose = pose_of(x);
-            model::CableState cables = model::make_cable_state(*r.model);
-            model::compute_cable_state(*r.model, pose, cables);
-            model::DynamicsTerms terms;
-            model::compute_mass_and_gravity(*r.model, pose, terms);
+            const model::CableState cables = cables_at(r, x);
+            const model::DynamicsTerms terms = mass_and_gravity_at(r, x);
             tension::TensionDistributor distributor(*r.model);
             VectorX tau;
             const tension::TensionResult result =
