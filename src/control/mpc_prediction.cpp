@@ -14,6 +14,14 @@ MpcState mpc_state(const PlatformState& state) {
   return y;
 }
 
+PlatformState reference_state(const trajectory::TrajectorySample& sample) {
+  PlatformState state;
+  state.pose = {sample.pose.head<3>(), sample.rotation};
+  state.pose_vector = sample.pose;
+  state.twist = sample.velocity;
+  return state;
+}
+
 Discretizer::Discretizer(const model::RobotModel& model, double time_step,
                          EulerPropagation propagation)
     : model_(&model),
@@ -57,6 +65,9 @@ void Discretizer::discretize(const PlatformState& state, DiscreteModel& out) {
   out.B.bottomRows<6>() *= dt;
   out.v.head<6>().setZero();
   out.v.tail<6>() = dt * mass.solve(dynamics_.gravity_wrench);
+  out.Bd.topRows<6>().setZero();
+  out.Bd.bottomRows<6>() = mass.solve(Matrix6::Identity());
+  out.Bd.bottomRows<6>() *= dt;
 }
 
 CondensedPrediction::CondensedPrediction(int num_inputs, int horizon)
@@ -80,6 +91,7 @@ void CondensedPrediction::update(const DiscreteModel& model) {
   model_.A = model.A;
   model_.B = model.B;
   model_.v = model.v;
+  model_.Bd = model.Bd;
   model_.euler_singular = model.euler_singular;
   // Coefficient-based (lazy) products: at 12×12 by 12×m Eigen's blocked GEMM costs more in
   // set-up than in flops.

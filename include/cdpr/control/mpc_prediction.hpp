@@ -26,6 +26,7 @@
 #include "cdpr/control/controller.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
+#include "cdpr/trajectory/trajectory_sample.hpp"
 
 namespace cdpr::control {
 
@@ -43,11 +44,19 @@ enum class EulerPropagation {
 //! y = [pose_vector; twist] of a measured state.
 MpcState mpc_state(const PlatformState& state);
 
+//! The reference's pose and twist at one instant as a PlatformState (no encoders). The LTV
+//! prediction (`model: ltv`) discretises stage k ≥ 1 of the horizon, the model that maps y_k to
+//! y_{k+1}, at reference_state(reference.sample(t + k·Δt)); stage 0 at the current state.
+PlatformState reference_state(const trajectory::TrajectorySample& sample);
+
 //! The discrete model y⁺ = A·y + B·τ + v of eqs. (10)–(13) at one state.
 struct DiscreteModel {
   MpcStateMatrix A = MpcStateMatrix::Identity();
   MpcInputMatrix B;  //!< 12×m
   MpcState v = MpcState::Zero();
+  //! How a constant external wrench d (world frame, N and N·m, the sign of sim disturbances:
+  //! M·ẍ + C·ẋ = W·τ + g + d) enters: y⁺ = A·y + B·τ + v + Bd·d, Bd = [0; Δt·M⁻¹].
+  Eigen::Matrix<double, 12, 6> Bd = Eigen::Matrix<double, 12, 6>::Zero();
   bool euler_singular = false;  //!< |cos pitch| ≈ 0: T⁻¹ does not exist, G = I was used instead
 };
 
