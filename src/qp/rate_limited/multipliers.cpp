@@ -1,0 +1,75 @@
+#include "multipliers.hpp"
+
+namespace cdpr::qp::rate_limited {
+
+namespace {
+// Wrong-signed multipliers below this fraction of the dual scale are rounding, not a reason to
+// drop (dropping on noise could cycle); the certificate's 1e-9 target is well above it.
+constexpr double kDualTolerance = 1e-11;
+}  // namespace
+
+void Multipliers::resize(int n) {
+  bounds.setZero(n);
+  rows.setZero(n);
+}
+
+void Multipliers::clear() {
+  bounds.setZero();
+  rows.setZero();
+}
+
+void Multipliers::compute(const WorkingSet& working_set, const VectorX& G) {
+  const int N = working_set.shape().stages, m = working_set.shape().chains;
+  const Eigen::VectorXi& bound_side = working_set.bound_side;
+  const Eigen::VectorXi& row_side = working_set.row_side;
+  clear();
+  for (int i = 0; i < m; ++i) {
+    int a = 0;
+    while (a < N) {
+      int b = a;
+      while (b + 1 < N && row_side((b + 1) * m + i) != 0) ++b;
+      int f = -1;  // fixing stage; −2: the stage-0 row
+      if (a == 0 && row_side(i) != 0) {
+        f = -2;
+      } else {
+        for (int s = a; s <= b && f < 0; ++s)
+          if (bound_side(s * m + i) != 0) f = s;
+      }
+      const int split = f >= 0 ? f : a;  // rows s > split from the top, s ≤ split from below
+      double sum = 0.0;
+      for (int s = b; s > split; --s) {
+        sum += G(s * m + i);
+        rows(s * m + i) = -sum;
+      }
+      double below = 0.0;
+      for (int s = a; s < split; ++s) {
+        below += G(s * m + i);
+        rows((s + 1) * m + i) = below;
+      }
+      const double total = sum + below + G(split * m + i);
+      if (f >= 0) bounds(f * m + i) = -total;
+      if (f == -2) rows(i) = -total;
+      a = b + 1;
+    }
+  }
+}
+
+int Multipliers::most_wrong(const WorkingSet& working_set, const Limits& limits,
+                            double dual_scale) const {
+  const int n = working_set.shape().size;
+  double worst = kDualTolerance * dual_scale;
+  int id = -1;
+  for (int j = 0; j < n; ++j) {
+    if (working_set.bound_side(j) != 0 && !limits.bound_is_equality(j)) {
+      const double wrong = -working_set.bound_side(j) * bounds(j);
+      if (wrong > worst) worst = wrong, id = j;
+    }
+    if (working_set.row_side(j) != 0 && !limits.row_is_equality(j)) {
+      const double wrong = -working_set.row_side(j) * rows(j);
+      if (wrong > worst) worst = wrong, id = n + j;
+    }
+  }
+  return id;
+}
+
+}  // namespace cdpr::qp::rate_limited

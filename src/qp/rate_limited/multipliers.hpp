@@ -1,0 +1,30 @@
+#pragma once
+// The multipliers of qp::RateLimitedSolver's working set, from the gradient G = Hx + g alone
+// (private to the solver).
+//
+// Stationarity H x + g + y_b + Aᵀy_r = 0 reads, at x_s: G_s + y_b(s) + y_r(s) − y_r(s+1) = 0.
+// With y_r = 0 on the inactive rows around a segment this gives the multipliers by partial sums
+// of G along the segment: rows above the fixing stage f from the top (y_r(s) = −Σ_{t≥s} G_t),
+// rows at or below it from the bottom (y_r(s) = Σ_{a≤t<s} G_t), and the fixing constraint takes
+// −Σ_segment G. A free segment needs Σ_segment G = 0: the reduced gradient, zero at the minimiser
+// of the equality-constrained subproblem.
+#include "cdpr/core/types.hpp"
+#include "working_set.hpp"
+
+namespace cdpr::qp::rate_limited {
+
+struct Multipliers {
+  VectorX bounds;  //!< y_b, n (OSQP signs: < 0 on an active lower side, > 0 on an upper one)
+  VectorX rows;    //!< y_r, n
+
+  void resize(int n);
+  void clear();
+  //! From G along the segments of `working_set` (its sides; rebuild() need not have run).
+  void compute(const WorkingSet& working_set, const VectorX& gradient);
+  //! The working-set constraint whose multiplier has the most wrong sign, beyond a 1e-11
+  //! fraction of `dual_scale` (rounding is no reason to drop, and dropping on it could cycle):
+  //! bound j as j, row j as n + j; −1 when every sign is right (the point is optimal).
+  int most_wrong(const WorkingSet& working_set, const Limits& limits, double dual_scale) const;
+};
+
+}  // namespace cdpr::qp::rate_limited
