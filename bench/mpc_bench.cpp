@@ -5,9 +5,12 @@
 // fresh MpcController (reset, then step on each recorded state, in order, so that the hot start
 // sees what it sees in the loop) and times each step. Steps 2.0–2.4 s (the gust and what follows)
 // are the "disturbance" phase, all others "calm". Counters: median, p99 (nearest rank) and max
-// per step in µs, mean and max QP iterations. Scenarios ("strong" 0 / 1): the paper's gust
-// (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml) and the committed one where the
-// tension and rate limits bind (8 kN along +x for 0.2 s, scenarios/paper_disturbance_strong.yaml).
+// per step in µs, mean and max QP iterations. Scenarios ("strong" 0 / 1 / 2): the paper's gust
+// (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml), the committed one where the
+// tension and rate limits bind (8 kN along +x for 0.2 s, scenarios/paper_disturbance_strong.yaml),
+// and the paper's gust measured by a noisy sensor (scenarios/paper_noisy.yaml: 0.1 mm and
+// 0.1 mrad white noise on the pose, velocities estimated from it, seed 1), so that the working
+// set moves on every step.
 //
 // Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
 // QP solve alone on recorded QPs, and scaling with N ∈ {10, 20, 30, 50} and m ∈ {6, 8, 12}.
@@ -22,6 +25,7 @@
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
+#include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -34,6 +38,10 @@ using clock_type = std::chrono::steady_clock;
 
 constexpr double kPeriod = 1e-3;
 constexpr double kGustStart = 2.0, kDisturbanceEnd = 2.4;
+// The recorded closed loops (the `strong` argument of the benchmarks).
+constexpr int kPaper = 0, kStrong = 1, kPaperNoisy = 2;
+// scenarios/paper_noisy.yaml's sensing: σ of the pose noise, m and rad.
+constexpr double kPositionNoise = 1e-4, kOrientationNoise = 1e-4;
 
 struct Stats {
   double median = 0, p99 = 0, max = 0;
@@ -91,12 +99,14 @@ struct Recording {
   control::PlatformState initial;
 };
 
-//! The closed loop of the paper scenario (strong = 0) or the strong one (1), recorded.
+//! The closed loop of the paper scenario (kPaper), the strong one (kStrong) or the paper one
+//! with a noisy sensor (kPaperNoisy), recorded: the states the MPC was given (measured ones
+//! with noise, as io::run_scenario builds the loop from the scenario's `plant`).
 const Recording& recording(int strong, std::shared_ptr<const model::RobotModel> robot = nullptr,
                            int horizon = 20, double duration = -1.0, double gust_start = kGustStart,
                            bool cache = true) {
-  static Recording cached[2];
-  const int slot = strong ? 1 : 0;
+  static Recording cached[3];
+  const int slot = std::clamp(strong, 0, 2);
   if (cache && !cached[slot].times.empty()) return cached[slot];
   static Recording scratch;
   Recording& rec = cache ? cached[slot] : scratch;
@@ -110,12 +120,20 @@ const Recording& recording(int strong, std::shared_ptr<const model::RobotModel> 
   config.control_period = kPeriod;
   config.substeps = 10;
   config.duration = duration;
-  if (strong)
+  if (strong == kStrong)
     config.disturbances.push_back({gust_start, 0.2, (Vector6() << 8000, 0, 0, 0, 0, 0).finished()});
   else
     config.disturbances.push_back(
         {gust_start, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
-  sim::simulate(*rec.robot, rec.ref, recorder, config);
+  if (strong == kPaperNoisy) {
+    sim::PlantSettings plant;
+    plant.sensing = sim::SensingSettings{kPositionNoise, kOrientationNoise, 50.0};
+    plant.seed = 1;
+    sim::RobotAsBuilt as_built(plant, rec.robot, kPeriod);
+    sim::simulate(as_built.loop(), rec.ref, recorder, config);
+  } else {
+    sim::simulate(*rec.robot, rec.ref, recorder, config);
+  }
   rec.times = std::move(recorder.times);
   rec.states = std::move(recorder.states);
   rec.initial = recorder.initial;
@@ -135,6 +153,8 @@ struct Replay {
   std::vector<double> calm_cpu_us, disturbance_cpu_us, all_cpu_us;
   double iterations_sum = 0;
   int iterations_max = 0, unsolved = 0;
+  double iterations_max_t = 0, slowest_t = 0, slowest_us = 0;  //!< s, when the extremes happened
+  std::vector<double> iterations;                              //!< per step
   double kkt_max = 0;
   qp::RateLimitedSolver::Stats factor;  //!< the reduced factor's work over the whole replay
 };
@@ -164,7 +184,10 @@ Replay replay(const Recording& rec, const control::MpcSettings& settings, double
     (gust ? out.disturbance_us : out.calm_us).push_back(us);
     (gust ? out.disturbance_cpu_us : out.calm_cpu_us).push_back(cpu);
     out.iterations_sum += d.qp_iterations;
+    out.iterations.push_back(d.qp_iterations);
+    if (d.qp_iterations > out.iterations_max) out.iterations_max_t = t;
     out.iterations_max = std::max(out.iterations_max, d.qp_iterations);
+    if (us > out.slowest_us) out.slowest_us = us, out.slowest_t = t;
     if (d.qp_status != qp::Status::solved) ++out.unsolved;
     out.kkt_max = std::max(out.kkt_max, d.kkt_residual);
   }
@@ -185,8 +208,13 @@ void replay_benchmark(benchmark::State& st, int strong, control::MpcQpSolver sol
   report(st, last.disturbance_us, "dist_");
   report(st, last.calm_cpu_us, "calm_cpu_");
   report(st, last.disturbance_cpu_us, "dist_cpu_");
+  report(st, last.all_us, "all_");
   st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
+  st.counters["iter_median"] = statistics(last.iterations).median;
+  st.counters["iter_p99"] = statistics(last.iterations).p99;
   st.counters["iter_max"] = last.iterations_max;
+  st.counters["iter_max_at_s"] = last.iterations_max_t;
+  st.counters["slowest_at_s"] = last.slowest_t;
   st.counters["unsolved"] = last.unsolved;
   st.counters["kkt_max"] = last.kkt_max;
   const double steps = static_cast<double>(last.all_us.size());
@@ -202,14 +230,19 @@ void BM_MpcStepPaper(benchmark::State& st) {
 void BM_MpcStepStrongGust(benchmark::State& st) {
   replay_benchmark(st, 1, control::MpcQpSolver::rate_limited);
 }
+void BM_MpcStepPaperNoisy(benchmark::State& st) {
+  replay_benchmark(st, kPaperNoisy, control::MpcQpSolver::rate_limited);
+}
 void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
   replay_benchmark(st, 0, control::MpcQpSolver::dense);
 }
 BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcStepPaperNoisy)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepPaperDenseSolver)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are measured on).
+// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are
+// measured on).
 void BM_MpcStep400AroundGust(benchmark::State& st) {
   const Recording& rec = recording(static_cast<int>(st.range(0)));
   Replay last;
@@ -264,6 +297,7 @@ BENCHMARK(BM_QpAloneOnRecordedGust)
     ->ArgName("strong")
     ->Arg(0)
     ->Arg(1)
+    ->Arg(kPaperNoisy)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
