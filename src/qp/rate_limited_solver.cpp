@@ -46,6 +46,7 @@ struct RateLimitedSolver::Impl {
     for (VectorX* v :
          {&x, &gradient, &step, &reach_lower, &reach_upper, &reduced_rhs, &guess_x, &last_x})
       v->setZero(n);
+    moving.setZero(n);
     for (ActiveSet* set : {&guess_set, &last_set, &active_set}) {
       set->bounds.setZero(n);
       set->rows.setZero(n);
@@ -67,8 +68,10 @@ struct RateLimitedSolver::Impl {
   VectorX x;                //!< the iterate (feasible throughout)
   VectorX gradient;         //!< G = Hx + g at x
   double dual_scale = 1.0;  //!< max(1, ‖Hx‖∞, ‖g‖∞) when G was last computed afresh
-  VectorX step;             //!< p = S·Δz, the step of every variable
-  VectorX reduced_rhs;      //!< −Sᵀ G in factor order
+  VectorX step;             //!< p = S·Δz, the step of every variable (0 but at `moving`)
+  Eigen::VectorXi moving;   //!< the variables of the free segments (num_moving of them)
+  int num_moving = 0;
+  VectorX reduced_rhs;               //!< −Sᵀ G in factor order
   VectorX reach_lower, reach_upper;  //!< make_feasible's intervals
   int iterations = 0;                //!< working-set changes of the running solve
 
@@ -90,61 +93,103 @@ struct RateLimitedSolver::Impl {
   //! Adds (side ≠ 0) or drops constraint `id` (bound j as j, row j as n + j), re-cuts the
   //! segments; false when that was the last iteration allowed.
   bool change_working_set(int id, int side) {
-    const int n = shape.size;
-    if (id < n)
-      working_set.bound_side(id) = side;
-    else
-      working_set.row_side(id - n) = side;
-    working_set.rebuild(limits, x);
+    working_set.change(id, side, limits, x);
     return ++iterations < settings.max_iterations;
+  }
+
+  //! G += α·H·p. H·p is a sum of H's columns at the moving variables (p is 0 elsewhere): a few
+  //! columns when most segments are fixed, so the product skips the others when that is cheaper.
+  void update_gradient(double alpha) {
+    const MatrixX& H = problem->H;
+    if (2 * num_moving > shape.size) {
+      gradient.noalias() += alpha * H * step;
+      return;
+    }
+    // Four columns per pass over G (one pass per column would stream G through memory each time).
+    int k = 0;
+    for (; k + 4 <= num_moving; k += 4) {
+      const int j0 = moving(k), j1 = moving(k + 1), j2 = moving(k + 2), j3 = moving(k + 3);
+      gradient += (alpha * step(j0)) * H.col(j0) + (alpha * step(j1)) * H.col(j1) +
+                  (alpha * step(j2)) * H.col(j2) + (alpha * step(j3)) * H.col(j3);
+    }
+    for (; k < num_moving; ++k) gradient += (alpha * step(moving(k))) * H.col(moving(k));
+  }
+
+  //! p = S·Δz: every member of a free segment moves with its reduced variable. Lists the moving
+  //! variables, so that the ratio test and the updates visit them alone; p stays 0 elsewhere.
+  void expand_step(const VectorX& dz) {
+    for (int k = 0; k < num_moving; ++k) step(moving(k)) = 0.0;  // the last step's
+    num_moving = 0;
+    const int m = shape.chains;
+    for (int u = 0; u < factor.size(); ++u) {
+      const int last = factor.last_index(u);
+      for (int j = factor.first_index(u); j <= last; j += m) {
+        step(j) = dz(u);
+        moving(num_moving++) = j;
+      }
+    }
+  }
+
+  //! Longest step α ≤ 1 along p that keeps x feasible, over the constraints p moves: the bounds
+  //! of the moving variables and the inactive rows at either end of them. `block`: the
+  //! constraint that stops it (bound j as j, row j as n + j; −1 none) and the side it meets.
+  double ratio_test(int& block, int& block_side) const {
+    const int n = shape.size, m = shape.chains;
+    double largest = 0.0;
+    for (int k = 0; k < num_moving; ++k) largest = std::max(largest, std::abs(step(moving(k))));
+    const double tiny = kDirectionTolerance * largest;
+    double alpha = 1.0;
+    block = -1;
+    block_side = 0;
+    // Row j = x_j − x_{j−m} (x_j alone for j < m) moving by d.
+    auto row = [&](int j, double d) {
+      if (working_set.row_side(j) != 0 || std::abs(d) <= tiny) return;
+      const double bound = d < 0.0 ? limits.row_lower(j) : limits.row_upper(j);
+      if (!std::isfinite(bound)) return;
+      const double value = j >= m ? x(j) - x(j - m) : x(j);
+      const double a = std::max(0.0, (bound - value) / d);
+      if (a < alpha) alpha = a, block = n + j, block_side = d < 0.0 ? -1 : 1;
+    };
+    for (int k = 0; k < num_moving; ++k) {
+      const int j = moving(k);
+      const double pj = step(j);
+      if (std::abs(pj) > tiny) {
+        const double bound = pj < 0.0 ? limits.bound_lower(j) : limits.bound_upper(j);
+        if (std::isfinite(bound)) {
+          const double a = std::max(0.0, (bound - x(j)) / pj);
+          if (a < alpha) alpha = a, block = j, block_side = pj < 0.0 ? -1 : 1;
+        }
+      }
+      row(j, j >= m ? pj - step(j - m) : pj);
+      // The row above, unless its own variable moves (then it is visited with it).
+      if (j + m < n && step(j + m) == 0.0) row(j + m, -pj);
+    }
+    return alpha;
   }
 
   // ---- The active-set iteration ----------------------------------------------------------------
 
   Status run(bool new_hessian) {
-    const int n = shape.size, m = shape.chains;
     iterations = 0;
     working_set.rebuild(limits, x);
     compute_gradient();
     bool fresh = new_hessian;
     for (;;) {
       if (!factor.sync(working_set, problem->H, fresh)) return Status::numerical_failure;
+      working_set.clear_changed_chains();
       fresh = false;
       if (working_set.num_free() > 0) {
         // Reduced gradient Sᵀ(Hx + g) in factor order, then the step Δz = −R⁻¹·Sᵀ(Hx + g).
         for (int u = 0; u < factor.size(); ++u) reduced_rhs(u) = -factor.gather(gradient.data(), u);
         if (!factor.solve(reduced_rhs, iterations >= kRefactorAfterChanges, dual_scale))
           return Status::numerical_failure;
-        const VectorX& dz = factor.solution();
-        for (int j = 0; j < n; ++j) {
-          const int c = working_set.free_segment_of(j);
-          step(j) = c >= 0 ? dz(factor.position_of_free_segment(c)) : 0.0;
-        }
-
-        // Ratio test over the constraints the step moves.
-        const double tiny = kDirectionTolerance * step.lpNorm<Eigen::Infinity>();
-        double alpha = 1.0;
+        expand_step(factor.solution());
         int block = -1, block_side = 0;
-        for (int j = 0; j < n; ++j) {
-          const double pj = step(j);
-          if (std::abs(pj) > tiny) {
-            const double bound = pj < 0.0 ? limits.bound_lower(j) : limits.bound_upper(j);
-            if (std::isfinite(bound)) {
-              const double a = std::max(0.0, (bound - x(j)) / pj);
-              if (a < alpha) alpha = a, block = j, block_side = pj < 0.0 ? -1 : 1;
-            }
-          }
-          if (working_set.row_side(j) != 0) continue;
-          const double d = j >= m ? pj - step(j - m) : pj;
-          if (std::abs(d) <= tiny) continue;
-          const double bound = d < 0.0 ? limits.row_lower(j) : limits.row_upper(j);
-          if (!std::isfinite(bound)) continue;
-          const double value = j >= m ? x(j) - x(j - m) : x(j);
-          const double a = std::max(0.0, (bound - value) / d);
-          if (a < alpha) alpha = a, block = n + j, block_side = d < 0.0 ? -1 : 1;
+        const double alpha = ratio_test(block, block_side);
+        if (alpha > 0.0) {  // a degenerate step (a constraint blocks at once) moves nothing
+          for (int k = 0; k < num_moving; ++k) x(moving(k)) += alpha * step(moving(k));
+          update_gradient(alpha);
         }
-        x += alpha * step;
-        gradient.noalias() += alpha * problem->H * step;
         if (block >= 0) {
           if (!change_working_set(block, block_side)) {
             compute_gradient();
@@ -153,12 +198,11 @@ struct RateLimitedSolver::Impl {
           continue;
         }
       }
-      multipliers.compute(working_set, gradient);
-      const int drop = multipliers.most_wrong(working_set, limits, dual_scale);
+      const int drop = multipliers.compute(working_set, limits, gradient, dual_scale);
       if (drop < 0) {
         if (iterations > 0) {  // G was updated along the way: the multipliers from a fresh one
           compute_gradient();
-          multipliers.compute(working_set, gradient);
+          multipliers.compute(working_set, limits, gradient, dual_scale);
         }
         return Status::solved;
       }
@@ -196,7 +240,7 @@ struct RateLimitedSolver::Impl {
       working_set.select_active(limits, x, guess_set.bounds, guess_set.rows, any_side);
       status = run(true);
       if (status == Status::iteration_limit || status == Status::numerical_failure)
-        multipliers.compute(working_set, gradient);
+        multipliers.compute(working_set, limits, gradient, dual_scale);
     }
     result.status = status;
     result.x = x;

@@ -18,11 +18,20 @@ void Multipliers::clear() {
   rows.setZero();
 }
 
-void Multipliers::compute(const WorkingSet& working_set, const VectorX& G) {
+int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, const VectorX& G,
+                         double dual_scale) {
   const int N = working_set.shape().stages, m = working_set.shape().chains;
+  const int n = working_set.shape().size;
   const Eigen::VectorXi& bound_side = working_set.bound_side;
   const Eigen::VectorXi& row_side = working_set.row_side;
   clear();
+  // The most wrong sign so far, found while the multipliers are written (one pass over n).
+  double worst = kDualTolerance * dual_scale;
+  int id = -1;
+  auto check_row = [&](int j) {
+    const double wrong = -row_side(j) * rows(j);
+    if (wrong > worst && !limits.row_is_equality(j)) worst = wrong, id = n + j;
+  };
   for (int i = 0; i < m; ++i) {
     int a = 0;
     while (a < N) {
@@ -40,33 +49,26 @@ void Multipliers::compute(const WorkingSet& working_set, const VectorX& G) {
       for (int s = b; s > split; --s) {
         sum += G(s * m + i);
         rows(s * m + i) = -sum;
+        check_row(s * m + i);
       }
       double below = 0.0;
       for (int s = a; s < split; ++s) {
         below += G(s * m + i);
         rows((s + 1) * m + i) = below;
+        check_row((s + 1) * m + i);
       }
       const double total = sum + below + G(split * m + i);
-      if (f >= 0) bounds(f * m + i) = -total;
-      if (f == -2) rows(i) = -total;
+      if (f >= 0) {
+        const int j = f * m + i;
+        bounds(j) = -total;
+        const double wrong = -bound_side(j) * bounds(j);
+        if (wrong > worst && !limits.bound_is_equality(j)) worst = wrong, id = j;
+      }
+      if (f == -2) {
+        rows(i) = -total;
+        check_row(i);
+      }
       a = b + 1;
-    }
-  }
-}
-
-int Multipliers::most_wrong(const WorkingSet& working_set, const Limits& limits,
-                            double dual_scale) const {
-  const int n = working_set.shape().size;
-  double worst = kDualTolerance * dual_scale;
-  int id = -1;
-  for (int j = 0; j < n; ++j) {
-    if (working_set.bound_side(j) != 0 && !limits.bound_is_equality(j)) {
-      const double wrong = -working_set.bound_side(j) * bounds(j);
-      if (wrong > worst) worst = wrong, id = j;
-    }
-    if (working_set.row_side(j) != 0 && !limits.row_is_equality(j)) {
-      const double wrong = -working_set.row_side(j) * rows(j);
-      if (wrong > worst) worst = wrong, id = n + j;
     }
   }
   return id;

@@ -20,11 +20,12 @@ struct Multipliers {
   void resize(int n);
   void clear();
   //! From G along the segments of `working_set` (its sides; rebuild() need not have run).
-  void compute(const WorkingSet& working_set, const VectorX& gradient);
-  //! The working-set constraint whose multiplier has the most wrong sign, beyond a 1e-11
+  //! Returns the working-set constraint whose multiplier has the most wrong sign, beyond a 1e-11
   //! fraction of `dual_scale` (rounding is no reason to drop, and dropping on it could cycle):
-  //! bound j as j, row j as n + j; −1 when every sign is right (the point is optimal).
-  int most_wrong(const WorkingSet& working_set, const Limits& limits, double dual_scale) const;
+  //! bound j as j, row j as n + j; −1 when every sign is right (the point is optimal). A
+  //! constraint with lower = upper has no wrong sign.
+  int compute(const WorkingSet& working_set, const Limits& limits, const VectorX& gradient,
+              double dual_scale);
 };
 
 }  // namespace cdpr::qp::rate_limited

@@ -19,9 +19,7 @@ constexpr int kBulkAppendDivisor = 6;
 
 ReducedFactor::ReducedFactor(const Shape& shape) : shape_(shape) {
   const int n = shape.size;
-  for (Eigen::VectorXi* v :
-       {&chain_, &first_stage_, &last_stage_, &first_index_, &position_of_free_})
-    v->setZero(n);
+  for (Eigen::VectorXi* v : {&chain_, &first_stage_, &last_stage_, &first_index_}) v->setZero(n);
   position_by_first_index_.setConstant(n, -1);
   for (VectorX* v : {&solution_, &cg_residual_, &cg_preconditioned_, &cg_direction_, &cg_product_,
                      &edit_scratch_, &summed_column_})
@@ -76,17 +74,16 @@ bool ReducedFactor::refactor() {
   return exact_;
 }
 
-//! Appends free segment c of the working set as reduced variable size(); borders L unless
-//! `bulk` (the caller refactorises).
-void ReducedFactor::append(const WorkingSet& working_set, int c, bool bulk) {
+//! Appends the free segment whose first member is `first` as reduced variable size(); borders
+//! L unless `bulk` (the caller refactorises).
+void ReducedFactor::append(const WorkingSet& working_set, int first, bool bulk) {
   const int v = size_;
-  chain_(v) = working_set.free_chain(c);
-  first_stage_(v) = working_set.free_first_stage(c);
-  last_stage_(v) = working_set.free_last_stage(c);
-  first_index_(v) = shape_.at(first_stage_(v), chain_(v));
+  chain_(v) = first % shape_.chains;
+  first_stage_(v) = first / shape_.chains;
+  last_stage_(v) = working_set.last_stage_of_segment(first);
+  first_index_(v) = first;
   if (last_stage_(v) > first_stage_(v)) ++num_multi_member_;
-  position_by_first_index_(first_index_(v)) = v;
-  position_of_free_(c) = v;
+  position_by_first_index_(first) = v;
   ++size_;
   compute_column(v, 0, v + 1);
   for (int u = 0; u < v; ++u) reduced_hessian_(v, u) = reduced_hessian_(u, v);
@@ -158,11 +155,13 @@ void ReducedFactor::remove(int u) {
 
 bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian) {
   hessian_ = &H;
-  // A variable stays when a free segment still starts where it starts and ends where it ends.
+  // Only the chains rebuilt since the last sync can have changed segments. A variable stays
+  // when a free segment still starts where it starts and ends where it ends.
   for (int u = size_ - 1; u >= 0; --u) {
-    const int c = working_set.free_segment_of(first_index_(u));
-    if (c < 0 || working_set.free_first_stage(c) != first_stage_(u) ||
-        working_set.free_last_stage(c) != last_stage_(u))
+    if (!working_set.chain_changed(chain_(u))) continue;
+    const int first = first_index_(u);
+    if (working_set.free_segment_of(first) != first ||
+        working_set.last_stage_of_segment(first) != last_stage_(u))
       remove(u);
   }
   if (new_hessian) {
@@ -170,17 +169,18 @@ bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool n
     for (int v = 0; v < size_; ++v) compute_column(v, v, size_);
     exact_ = false;
   }
-  const int num_free = working_set.num_free();
+  // The free segments of the changed chains that have no variable yet, in chain order.
+  const int N = shape_.stages, m = shape_.chains;
   int missing = 0;
-  for (int c = 0; c < num_free; ++c) {
-    const int u = position_by_first_index_(
-        shape_.at(working_set.free_first_stage(c), working_set.free_chain(c)));
-    position_of_free_(c) = u;
-    if (u < 0) ++missing;
-  }
-  const bool bulk = missing > 0 && missing * kBulkAppendDivisor > num_free;
-  for (int c = 0; c < num_free; ++c)
-    if (position_of_free_(c) < 0) append(working_set, c, bulk);
+  for (int k = 0; k < working_set.num_changed_chains(); ++k)
+    for (int s = 0, j = working_set.changed_chain(k); s < N; ++s, j += m)
+      if (working_set.free_segment_of(j) == j && position_by_first_index_(j) < 0) ++missing;
+  const bool bulk = missing > 0 && missing * kBulkAppendDivisor > working_set.num_free();
+  if (missing > 0)
+    for (int k = 0; k < working_set.num_changed_chains(); ++k)
+      for (int s = 0, j = working_set.changed_chain(k); s < N; ++s, j += m)
+        if (working_set.free_segment_of(j) == j && position_by_first_index_(j) < 0)
+          append(working_set, j, bulk);
   if (bulk || broken_) return refactor();
   return true;
 }

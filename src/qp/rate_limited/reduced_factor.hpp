@@ -26,16 +26,20 @@ class ReducedFactor {
 
   explicit ReducedFactor(const Shape& shape);
 
-  //! Brings the reduced variables in line with the free segments of `working_set` (after its
-  //! rebuild()): removes the stale ones, appends the new ones (or refactorises when they are
+  //! Brings the reduced variables in line with the free segments of `working_set` on the chains
+  //! it rebuilt since its last clear_changed_chains() (all of them before the first sync of a
+  //! solve): removes the stale ones, appends the new ones (or refactorises when they are
   //! many), and, when `new_hessian` (H differs from the one R was computed with), recomputes R
   //! for H, leaving L as the preconditioner. False when a refactorisation failed.
   bool sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian);
 
   //! Number of reduced variables (= the working set's free segments after sync()).
   int size() const { return size_; }
-  //! Factor position of free segment c of the working set (valid after sync()).
-  int position_of_free_segment(int c) const { return position_of_free_(c); }
+  //! Factor position of the free segment whose first member is `first` (valid after sync()).
+  int position_of_segment(int first) const { return position_by_first_index_(first); }
+  //! Members of reduced variable u: indices first_index(u), + m, …, last_index(u).
+  int first_index(int u) const { return first_index_(u); }
+  int last_index(int u) const { return shape_.at(last_stage_(u), chain_(u)); }
   //! Σ of v over the members of reduced variable u (stages first…last of its chain).
   double gather(const double* v, int u) const;
 
@@ -51,7 +55,7 @@ class ReducedFactor {
  private:
   void compute_column(int v, int begin, int end);
   bool refactor();
-  void append(const WorkingSet& working_set, int c, bool bulk);
+  void append(const WorkingSet& working_set, int first, bool bulk);
   void remove(int u);
   //! v ← (L·Lᵀ)⁻¹·v on the first size() entries.
   void apply_factor_inverse(VectorX& v) const;
@@ -64,7 +68,6 @@ class ReducedFactor {
   int num_multi_member_ = 0;  //!< of which segments of more than one variable
   Eigen::VectorXi chain_, first_stage_, last_stage_, first_index_;
   Eigen::VectorXi position_by_first_index_;  //!< n: position of the variable starting at j, or −1
-  Eigen::VectorXi position_of_free_;         //!< per free segment of the working set
 
   MatrixX reduced_hessian_;  //!< R, lower triangle, size()×size() used
   MatrixX cholesky_;         //!< L, lower

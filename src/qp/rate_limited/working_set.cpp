@@ -36,9 +36,9 @@ void Limits::load(const Problem& problem) {
 }
 
 WorkingSet::WorkingSet(const Shape& shape) : shape_(shape) {
-  for (Eigen::VectorXi* v :
-       {&bound_side, &row_side, &free_segment_of_, &free_chain_, &free_first_, &free_last_})
+  for (Eigen::VectorXi* v : {&bound_side, &row_side, &free_segment_of_, &segment_last_})
     v->setZero(shape.size);
+  for (Eigen::VectorXi* v : {&free_in_chain_, &changed_, &changed_list_}) v->setZero(shape.chains);
   offset_.setZero(shape.size);
 }
 
@@ -69,46 +69,66 @@ void WorkingSet::select_active(const Limits& limits, const VectorX& x,
 }
 
 void WorkingSet::rebuild(const Limits& limits, VectorX& x) {
+  for (int i = 0; i < shape_.chains; ++i) rebuild_chain(i, limits, x);
+}
+
+void WorkingSet::change(int id, int side, const Limits& limits, VectorX& x) {
+  const int n = shape_.size;
+  if (id < n)
+    bound_side(id) = side;
+  else
+    row_side(id - n) = side;
+  rebuild_chain((id < n ? id : id - n) % shape_.chains, limits, x);
+}
+
+void WorkingSet::clear_changed_chains() {
+  for (int k = 0; k < num_changed_; ++k) changed_(changed_list_(k)) = 0;
+  num_changed_ = 0;
+}
+
+void WorkingSet::rebuild_chain(int i, const Limits& limits, VectorX& x) {
   const int N = shape_.stages, m = shape_.chains;
-  num_free_ = 0;
-  for (int i = 0; i < m; ++i) {
-    int a = 0;
-    while (a < N) {
-      int b = a;  // the segment is stages a…b: extend it over the active rows above a
-      while (b + 1 < N && row_side((b + 1) * m + i) != 0) ++b;
-      offset_(a * m + i) = 0.0;
-      for (int s = a + 1; s <= b; ++s)
-        offset_(s * m + i) = offset_((s - 1) * m + i) + active_row_value(s * m + i, limits);
-      bool fixed = false;
-      double z = x(a * m + i);
-      if (a == 0 && row_side(i) != 0) {
-        fixed = true;
-        z = active_row_value(i, limits);
-      }
-      for (int s = a; s <= b; ++s) {
-        const int j = s * m + i;
-        if (bound_side(j) == 0) continue;
-        if (fixed) {
-          bound_side(j) = 0;  // dependent on the constraint that already fixes this segment
-        } else {
-          fixed = true;
-          z = active_bound_value(j, limits) - offset_(j);
-        }
-      }
-      const int id = fixed ? -1 : num_free_++;
-      if (id >= 0) {
-        free_chain_(id) = i;
-        free_first_(id) = a;
-        free_last_(id) = b;
-      }
-      for (int s = a; s <= b; ++s) {
-        const int j = s * m + i;
-        x(j) = z + offset_(j);
-        free_segment_of_(j) = id;
-      }
-      a = b + 1;
-    }
+  if (!changed_(i)) {
+    changed_(i) = 1;
+    changed_list_(num_changed_++) = i;
   }
+  num_free_ -= free_in_chain_(i);
+  int free = 0;
+  int a = 0;
+  while (a < N) {
+    int b = a;  // the segment is stages a…b: extend it over the active rows above a
+    while (b + 1 < N && row_side((b + 1) * m + i) != 0) ++b;
+    offset_(a * m + i) = 0.0;
+    for (int s = a + 1; s <= b; ++s)
+      offset_(s * m + i) = offset_((s - 1) * m + i) + active_row_value(s * m + i, limits);
+    bool fixed = false;
+    double z = x(a * m + i);
+    if (a == 0 && row_side(i) != 0) {
+      fixed = true;
+      z = active_row_value(i, limits);
+    }
+    for (int s = a; s <= b; ++s) {
+      const int j = s * m + i;
+      if (bound_side(j) == 0) continue;
+      if (fixed) {
+        bound_side(j) = 0;  // dependent on the constraint that already fixes this segment
+      } else {
+        fixed = true;
+        z = active_bound_value(j, limits) - offset_(j);
+      }
+    }
+    const int first = a * m + i;
+    segment_last_(first) = b;
+    if (!fixed) ++free;
+    for (int s = a; s <= b; ++s) {
+      const int j = s * m + i;
+      x(j) = z + offset_(j);
+      free_segment_of_(j) = fixed ? -1 : first;
+    }
+    a = b + 1;
+  }
+  free_in_chain_(i) = free;
+  num_free_ += free;
 }
 
 bool make_feasible(const Shape& shape, const Limits& limits, const VectorX& guess,

@@ -60,18 +60,27 @@ class WorkingSet {
                      const Eigen::VectorXi& guess_rows, bool any_side);
   void clear();
 
-  //! Finds the segments of the current sides: leaves out dependent constraints, snaps x onto
-  //! the working set (exact equalities), numbers the free segments chain by chain.
+  //! Finds the segments of the current sides on every chain: leaves out dependent constraints,
+  //! snaps x onto the working set (exact equalities).
   void rebuild(const Limits& limits, VectorX& x);
+  //! The same on one chain, after a change of a constraint of it (the others keep their segments).
+  void rebuild_chain(int chain, const Limits& limits, VectorX& x);
+  //! Side of bound j (j < n) or row j − n (j ≥ n) set to `side`, and its chain rebuilt.
+  void change(int id, int side, const Limits& limits, VectorX& x);
 
-  // ---- The segments, as rebuild() left them ----
-  //! Free segments, in rebuild()'s order (chain, then stage).
+  // ---- The segments, as the last rebuild left them ----
+  //! Free segments over all chains.
   int num_free() const { return num_free_; }
-  int free_chain(int c) const { return free_chain_(c); }
-  int free_first_stage(int c) const { return free_first_(c); }
-  int free_last_stage(int c) const { return free_last_(c); }
-  //! The free segment variable j belongs to, −1 when its segment is fixed.
+  //! The free segment variable j belongs to, named by its first member's index; −1 when fixed.
   int free_segment_of(int j) const { return free_segment_of_(j); }
+  //! Last stage of the segment whose first member is j.
+  int last_stage_of_segment(int j) const { return segment_last_(j); }
+
+  //! Chains rebuilt since clear_changed_chains(), in the order they changed.
+  int num_changed_chains() const { return num_changed_; }
+  int changed_chain(int k) const { return changed_list_(k); }
+  bool chain_changed(int i) const { return changed_(i) != 0; }
+  void clear_changed_chains();
 
   const Shape& shape() const { return shape_; }
 
@@ -79,8 +88,11 @@ class WorkingSet {
   Shape shape_;
   VectorX offset_;  //!< x_s − z of each variable's segment (see the file comment)
   Eigen::VectorXi free_segment_of_;
+  Eigen::VectorXi segment_last_;   //!< at a segment's first member: its last stage
+  Eigen::VectorXi free_in_chain_;  //!< free segments per chain
   int num_free_ = 0;
-  Eigen::VectorXi free_chain_, free_first_, free_last_;
+  Eigen::VectorXi changed_, changed_list_;
+  int num_changed_ = 0;
 };
 
 //! Feasible point nearest to `guess` along each chain: forward intervals of the reachable values
