@@ -5,12 +5,13 @@
 // fresh MpcController (reset, then step on each recorded state, in order, so that the hot start
 // sees what it sees in the loop) and times each step. Steps 2.0–2.4 s (the gust and what follows)
 // are the "disturbance" phase, all others "calm". Counters: median, p99 (nearest rank) and max
-// per step in µs, mean and max QP iterations. Scenarios ("strong" 0 / 1 / 2): the paper's gust
-// (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml), the committed one where the
-// tension and rate limits bind (8 kN along +x for 0.2 s, scenarios/paper_disturbance_strong.yaml),
-// and the paper's gust measured by a noisy sensor (scenarios/paper_noisy.yaml: 0.1 mm and
-// 0.1 mrad white noise on the pose, velocities estimated from it, seed 1), so that the working
-// set moves on every step.
+// per step in µs, mean and max QP iterations; least_*: the same of each step's least time over
+// the replays (what is left when the machine's pre-emptions are taken out). Scenarios ("strong" 0 /
+// 1 / 2): the paper's gust (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml), the
+// committed one where the tension and rate limits bind (8 kN along +x for 0.2 s,
+// scenarios/paper_disturbance_strong.yaml), and the paper's gust measured by a noisy sensor
+// (scenarios/paper_noisy.yaml: 0.1 mm and 0.1 mrad white noise on the pose, velocities estimated
+// from it, seed 1), so that the working set moves on every step.
 //
 // Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
 // QP solve alone on recorded QPs, and scaling with N ∈ {10, 20, 30, 50} and m ∈ {6, 8, 12}.
@@ -200,15 +201,22 @@ void replay_benchmark(benchmark::State& st, int strong, control::MpcQpSolver sol
   control::MpcSettings settings;
   settings.solver = solver;
   Replay last;
+  // Per step, the least wall time over the benchmark's replays: a step the VM pre-empted in one
+  // replay is rarely pre-empted in all, so these percentiles show the work, not the machine.
+  std::vector<double> least;
   for (auto _ : st) {
     last = replay(rec, settings);
     benchmark::DoNotOptimize(last.all_us.data());
+    if (least.empty()) least = last.all_us;
+    for (std::size_t k = 0; k < least.size() && k < last.all_us.size(); ++k)
+      least[k] = std::min(least[k], last.all_us[k]);
   }
   report(st, last.calm_us, "calm_");
   report(st, last.disturbance_us, "dist_");
   report(st, last.calm_cpu_us, "calm_cpu_");
   report(st, last.disturbance_cpu_us, "dist_cpu_");
   report(st, last.all_us, "all_");
+  report(st, least, "least_");
   st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
   st.counters["iter_median"] = statistics(last.iterations).median;
   st.counters["iter_p99"] = statistics(last.iterations).p99;

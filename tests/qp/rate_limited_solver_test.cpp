@@ -19,8 +19,10 @@ namespace {
 using test::Rng;
 
 //! Bounds + first-difference rows around a random feasible point x_f, with a gradient that
-//! pulls far outside (so that many constraints bind). previous = x_{−1}.
-Problem rate_problem(unsigned seed, int N, int m, double pull = 3.0, double equal_chance = 0.0) {
+//! pulls far outside (so that many constraints bind). previous = x_{−1}; `rate_scale` scales
+//! x_f's stage-to-stage changes and the rate windows (< 1: tighter rates, more active rows).
+Problem rate_problem(unsigned seed, int N, int m, double pull = 3.0, double equal_chance = 0.0,
+                     double rate_scale = 1.0) {
   Rng rng(seed);
   const int n = N * m;
   Problem p = Problem::zeros(n, n, 0);
@@ -29,7 +31,7 @@ Problem rate_problem(unsigned seed, int N, int m, double pull = 3.0, double equa
   for (int i = 0; i < m; ++i) previous(i) = rng.uniform(-1.0, 1.0);
   for (int j = 0; j < n; ++j) {
     const double before = j < m ? previous(j) : xf(j - m);
-    xf(j) = before + rng.uniform(-0.3, 0.3);
+    xf(j) = before + rate_scale * rng.uniform(-0.3, 0.3);
   }
   for (int j = 0; j < n; ++j) {
     p.lb(j) = xf(j) - rng.uniform(0.0, 1.0);
@@ -40,7 +42,7 @@ Problem rate_problem(unsigned seed, int N, int m, double pull = 3.0, double equa
     p.A(j, j) = 1.0;
     if (j >= m) p.A(j, j - m) = -1.0;
     const double diff = j < m ? xf(j) : xf(j) - xf(j - m);
-    const double r = rng.uniform(0.3, 0.6);
+    const double r = rate_scale * rng.uniform(0.3, 0.6);
     const double centre = j < m ? previous(j) : 0.0;
     p.lA(j) = std::min(centre - r, diff);
     p.uA(j) = std::max(centre + r, diff);
@@ -252,6 +254,39 @@ TEST(RateLimitedSolver, ManyWorkingSetChangesEditTheFactor) {
   EXPECT_GT(changes, 100);
   EXPECT_GT(work.appends, 30);
   EXPECT_GT(work.removals, 30);
+}
+
+TEST(RateLimitedSolver, NoisySequencesNearAVertexStayExact) {
+  // The MPC's QP under measurement noise: tight rate windows and a strong pull put nearly every
+  // variable on a fixed segment, and a noisy gradient moves tens of constraints per solve (drops
+  // and adds that each touch one chain and a few of H's columns). Hot-started in sequence with
+  // a slowly changing H, every answer must be the dense solver's, with a certificate from scratch.
+  const int N = 20, m = 8, n = N * m;
+  Rng rng(606);
+  Problem p = rate_problem(606, N, m, 6.0, 0.0, 0.1);  // rate windows a tenth as wide
+  const MatrixX H0 = p.H;
+  const MatrixX dH = test::random_spd(rng, n, 10.0);
+  const VectorX g0 = p.g;
+  RateLimitedSolver solver(N, m);
+  DenseSolver dense(n, n, 0);
+  Result answer, reference;
+  int changes = 0, most = 0;
+  const int steps = 25;
+  for (int step = 0; step < steps; ++step) {
+    p.H = H0 + (1e-5 * step) * H0.norm() / dH.norm() * dH;
+    p.g = g0 + 0.05 * g0.lpNorm<Eigen::Infinity>() * rng.normal_vector(n);
+    ASSERT_EQ(solver.solve_shifted(p, answer, 0), Status::solved) << step;
+    ASSERT_EQ(dense.solve(p, reference), Status::solved) << step;
+    EXPECT_LT(relative_difference(answer.x, reference.x), 1e-9) << step;
+    EXPECT_LT(kkt_certificate(p, answer).max_relative(), 1e-9) << step;
+    EXPECT_NEAR(answer.objective, reference.objective,
+                1e-9 * std::max(1.0, std::abs(reference.objective)))
+        << step;
+    if (step > 0) changes += answer.iterations, most = std::max(most, answer.iterations);
+  }
+  // The sequence is the hard case it is meant to be: many changes per hot-started solve.
+  EXPECT_GT(changes, 5 * (steps - 1));
+  EXPECT_GT(most, 15);
 }
 
 TEST(RateLimitedSolver, GeneralGuessAndStructureCheck) {

@@ -114,7 +114,9 @@ void ReducedFactor::remove(int u) {
     for (int k = 0; k < r; ++k) {
       const int kk = u + 1 + k;
       const double diag = L(kk, kk);
-      const double root = std::hypot(diag, deleted(k));
+      // √(d² + t²) without hypot()'s scaling: L's entries are far from overflow, and hypot is
+      // a library call per entry of the trailing diagonal.
+      const double root = std::sqrt(diag * diag + deleted(k) * deleted(k));
       const double c = root / diag, s = deleted(k) / diag;
       L(kk, kk) = root;
       const int rest = r - k - 1;
