@@ -1,6 +1,6 @@
 #include <cstdio>
 #include <filesystem>
-#include <memory>
+#include <functional>
 
 #include "cdpr/analysis/preflight.hpp"
 #include "cdpr/core/error.hpp"
@@ -55,19 +55,24 @@ int run_simulate(const SimulateArgs& args) {
 
   io::RunOptions options;
   if (!args.quiet) options.on_progress = print_progress;
-  std::unique_ptr<io::QpDumpWriter> dump;
-  std::unique_ptr<io::QpDumpObserver> dump_observer;
-  if (!args.dump_qp.empty()) {
-    dump = std::make_unique<io::QpDumpWriter>(args.dump_qp);
-    dump_observer = std::make_unique<io::QpDumpObserver>(*dump, args.dump_from, args.dump_to);
-    options.observers.push_back(dump_observer.get());
+  io::RunOutput run;
+  if (args.dump_qp.empty()) {
+    run = io::run_scenario(scenario, args.controller, options);
+  } else {
+    // The run, then its replay with the dump, so that the dump's work is not timed as control.
+    const auto dump_progress = [](const sim::SimulationProgress& p) {
+      if (p.wall_seconds >= 2.0)
+        std::fprintf(stderr, "[cdpr] QP dump: %3.0f %% (t = %.2f of %.2f s, %.1f s wall)\n",
+                     100.0 * p.fraction, p.time, p.duration, p.wall_seconds);
+    };
+    run = io::run_scenario_with_qp_dump(
+        scenario, args.controller, {args.dump_qp, args.dump_from, args.dump_to}, options,
+        args.quiet ? std::function<void(const sim::SimulationProgress&)>{} : dump_progress);
   }
-  const io::RunOutput run = io::run_scenario(scenario, args.controller, options);
   io::write_run(args.out, run);
   if (args.replay)
     io::write_replay((std::filesystem::path(args.out) / "replay.html").string(), scenario,
                      {io::replay_run(run)});
-  if (dump) dump->close();
   print_run_warnings(args.scenario, args.controller, run.metrics,
                      scenario.simulation.control_period);
   if (run.result.status != sim::SimulationStatus::completed) {

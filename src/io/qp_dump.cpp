@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "cdpr/core/error.hpp"
 
@@ -47,10 +49,10 @@ QpDumpWriter::~QpDumpWriter() {
   }
 }
 
-void QpDumpWriter::write(double t, const qp::Problem& p, const qp::Result& r) {
+void append_qp_dump_line(std::string& buffer_, double t, const qp::Problem& p,
+                         const qp::Result& r) {
   const Eigen::Index n = p.num_variables(), mr = p.num_rows(), me = p.num_equalities();
   const Eigen::Index m = mr + me;
-  buffer_.clear();
   buffer_ += "{\"t\":";
   put(buffer_, t);
   buffer_ += ",\"n\":" + std::to_string(n) + ",\"m\":" + std::to_string(m) + ",";
@@ -70,6 +72,11 @@ void QpDumpWriter::write(double t, const qp::Problem& p, const qp::Result& r) {
   buffer_ += "\",\"iterations\":" + std::to_string(r.iterations) + ",\"solve_time_us\":";
   put(buffer_, r.solve_time_us);
   buffer_ += "}\n";
+}
+
+void QpDumpWriter::write(double t, const qp::Problem& p, const qp::Result& r) {
+  buffer_.clear();
+  append_qp_dump_line(buffer_, t, p, r);
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
     throw Error(path_ + ": write failed");
   ++lines_;
@@ -93,6 +100,78 @@ void QpDumpObserver::on_tick(const sim::Tick& tick) {
   if (problem == nullptr || result == nullptr) return;
   if (tick.time >= from_ - 1e-12 && tick.time <= to_ + 1e-12)
     writer_.write(tick.time, *problem, *result);
+}
+
+namespace {
+
+//! First pass: the solve time of every step, by tick index (reads one number per tick).
+class SolveTimeRecorder final : public sim::TickObserver {
+ public:
+  explicit SolveTimeRecorder(std::size_t expected) { solve_time_us.reserve(expected); }
+  void on_tick(const sim::Tick& tick) override {
+    const qp::Result* result = tick.controller->last_qp_result();
+    solve_time_us.push_back(result != nullptr ? result->solve_time_us : 0.0);
+  }
+  std::vector<double> solve_time_us;
+};
+
+//! Second pass: checks that the replay applies the first pass's tensions, and dumps the window
+//! with the first pass's solve times.
+class ReplayDumpObserver final : public sim::TickObserver {
+ public:
+  ReplayDumpObserver(QpDumpWriter& writer, const QpDumpRequest& request, const sim::Record& timed,
+                     const std::vector<double>& solve_time_us)
+      : writer_(writer), request_(request), timed_(timed), solve_time_us_(solve_time_us) {}
+
+  void on_tick(const sim::Tick& tick) override {
+    const auto k = static_cast<std::size_t>(tick.index);
+    if (k >= timed_.size() || *tick.command != timed_.tensions[k])
+      throw Error(request_.path + ": the QP dump's replay of the run differs from the run at t = " +
+                  format_number(tick.time) +
+                  " s (the controller is not deterministic); the dump was not written");
+    const qp::Problem* problem = tick.controller->last_qp_problem();
+    const qp::Result* result = tick.controller->last_qp_result();
+    if (problem == nullptr || result == nullptr) return;
+    if (tick.time < request_.from - 1e-12 || tick.time > request_.to + 1e-12) return;
+    result_ = *result;
+    if (k < solve_time_us_.size()) result_.solve_time_us = solve_time_us_[k];
+    writer_.write(tick.time, *problem, result_);
+  }
+
+ private:
+  QpDumpWriter& writer_;
+  const QpDumpRequest& request_;
+  const sim::Record& timed_;
+  const std::vector<double>& solve_time_us_;
+  qp::Result result_;
+};
+
+}  // namespace
+
+RunOutput run_scenario_with_qp_dump(
+    const Scenario& scenario, const std::string& controller, const QpDumpRequest& dump,
+    const RunOptions& options,
+    const std::function<void(const sim::SimulationProgress&)>& on_dump_progress) {
+  QpDumpWriter writer(dump.path);  // a bad path fails before anything runs
+  const sim::SimulationConfig& config = scenario.simulation;
+  const double duration =
+      config.duration < 0.0 ? scenario.make_reference()->duration() : config.duration;
+  SolveTimeRecorder solve_times(
+      static_cast<std::size_t>(std::llround(duration / config.control_period)) + 1);
+  RunOptions timed_options = options;
+  timed_options.observers.push_back(&solve_times);
+  RunOutput run = run_scenario(scenario, controller, timed_options);
+
+  // The replay stops after the window: nothing later is dumped.
+  Scenario replay = scenario;
+  if (dump.to < duration) replay.simulation.duration = std::max(dump.to, 0.0);
+  ReplayDumpObserver dumper(writer, dump, run.result.record, solve_times.solve_time_us);
+  RunOptions replay_options;
+  replay_options.on_progress = on_dump_progress;
+  replay_options.observers.push_back(&dumper);
+  (void)run_scenario(replay, controller, replay_options);
+  writer.close();
+  return run;
 }
 
 }  // namespace cdpr::io
