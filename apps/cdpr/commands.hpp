@@ -103,6 +103,16 @@ struct WorkspaceArgs {
 };
 int run_workspace(const WorkspaceArgs& args);
 
+struct PredictionArgs {
+  std::string scenario, out;
+  std::string sweep;  // a second scenario: the error over the workspace (empty: none)
+  int every = 10;     // one sample every `every` control steps
+  bool quiet = false;
+  bool force = false;
+  bool figures = true;
+};
+int run_prediction(const PredictionArgs& args);
+
 //! Exit statuses.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // I/O or internal error

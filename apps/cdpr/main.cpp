@@ -4,9 +4,9 @@
 #include <exception>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/controller_registry.hpp"
 #include "cdpr/sim/run_warnings.hpp"
 #include "cdpr/sim/simulation.hpp"
-#include "cdpr/io/controller_registry.hpp"
 #include "cdpr/sim/tick_observer.hpp"
 #include "commands.hpp"
 
@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   cmd_cmp->add_flag("--quiet", compare.quiet, "no progress on stderr");
   cmd_cmp->add_flag("--force", compare.force, "run even if the pre-flight check refuses the task");
   bool no_figures = false;
-  cmd_cmp->add_flag("--no-figures", no_figures, "skip the figures and report.md (runs, metrics.csv, scenario.json only)");
+  cmd_cmp->add_flag("--no-figures", no_figures,
+                    "skip the figures and report.md (runs, metrics.csv, scenario.json only)");
 
   WorkspaceArgs workspace;
   auto* cmd_ws = app.add_subcommand(
@@ -125,6 +126,24 @@ int main(int argc, char** argv) {
   bool ladder_no_figures = false;
   cmd_ladder->add_flag("--no-figures", ladder_no_figures, "skip the figure and report.md");
 
+  PredictionArgs prediction;
+  auto* cmd_pred = app.add_subcommand(
+      "prediction",
+      "The MPC's open-loop prediction error (LTI and LTV models) against the nonlinear plant");
+  cmd_pred->add_option("scenario", prediction.scenario, "scenario file (YAML) with an MPC")
+      ->required();
+  cmd_pred->add_option("--out", prediction.out, "output folder")->required();
+  cmd_pred->add_option("--every", prediction.every,
+                       "one sample every K control steps (default 10)");
+  cmd_pred->add_option("--sweep", prediction.sweep,
+                       "a second scenario whose run maps the error over the workspace");
+  cmd_pred->add_flag("--quiet", prediction.quiet, "no progress on stderr");
+  cmd_pred->add_flag("--force", prediction.force,
+                     "run even if the pre-flight check refuses a task");
+  bool pred_no_figures = false;
+  cmd_pred->add_flag("--no-figures", pred_no_figures,
+                     "skip the figures (CSV, summary and report only)");
+
   CampaignArgs campaign;
   auto* cmd_campaign = app.add_subcommand(
       "campaign", "Many closed loops (Monte Carlo, sweeps): runs.csv, summary.md, figures");
@@ -159,6 +178,7 @@ int main(int argc, char** argv) {
   compare.replay = !cmp_no_replay;
   ladder.figures = !ladder_no_figures;
   campaign.figures = !campaign_no_figures;
+  prediction.figures = !pred_no_figures;
   try {
     if (*cmd_inspect) return run_inspect(inspect);
     if (*cmd_sim) return run_simulate(simulate);
@@ -167,6 +187,7 @@ int main(int argc, char** argv) {
     if (*cmd_caspr) return run_import_caspr(import_caspr);
     if (*cmd_ladder) return run_ladder(ladder);
     if (*cmd_campaign) return run_campaign(campaign);
+    if (*cmd_pred) return run_prediction(prediction);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;
