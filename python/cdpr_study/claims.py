@@ -22,7 +22,7 @@ PAPER_GAINS = {
     "pid_plus": {"kp": 71400.0, "ki": 71400.0, "kd": 71400.0},
     "smc": {"ce": 2.0e-3, "cd": 36.0, "q": 40.0, "k": 0.2},
     "mpc": {"horizon": 20, "weight_pose": 6.0e9, "weight_velocity": 1.0e-2, "weight_tension": 2.0e-5,
-            "max_tension_rate": 8.0e5},
+            "max_tension_rate": 8.0e5, "model": "lti", "tension_reference": "zero", "weight_tension_rate": 0.0},
 }
 PAPER_TOLERANCE = 1e-9  # relative
 
@@ -44,7 +44,10 @@ ENERGY_SPREAD_TOLERANCE = 0.10  # claim 7: (E_max − E_min) ≤ 10 % of E_max
 
 
 def _same(value, target):
-    """value (a number or a list of numbers) equals target everywhere, within PAPER_TOLERANCE."""
+    """value (a number or a list of numbers) equals target everywhere, within PAPER_TOLERANCE;
+    a text target (an MPC variant's name) must be equal."""
+    if isinstance(target, str):
+        return value == target
     values = value if isinstance(value, list) else [value]
     if not values:
         return False

@@ -28,6 +28,26 @@ std::string_view to_string(MpcTensionSource source) {
   return "unknown";
 }
 
+std::string_view to_string(MpcPredictionModel model) {
+  switch (model) {
+    case MpcPredictionModel::lti:
+      return "lti";
+    case MpcPredictionModel::ltv:
+      return "ltv";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(MpcTensionReference reference) {
+  switch (reference) {
+    case MpcTensionReference::zero:
+      return "zero";
+    case MpcTensionReference::static_pose:
+      return "static";
+  }
+  return "unknown";
+}
+
 namespace {
 
 void validate(const MpcSettings& s, double control_period) {
@@ -47,6 +67,15 @@ void validate(const MpcSettings& s, double control_period) {
     fail("weight_tension must be finite and > 0, got " + format_number(s.weight_tension));
   if (!(s.max_tension_rate > 0.0) || !std::isfinite(s.max_tension_rate))
     fail("max_tension_rate must be finite and > 0 N/s, got " + format_number(s.max_tension_rate));
+  if (!(s.weight_tension_rate >= 0.0) || !std::isfinite(s.weight_tension_rate))
+    fail("weight_tension_rate must be finite and >= 0, got " +
+         format_number(s.weight_tension_rate));
+  if (s.prediction_model != MpcPredictionModel::lti &&
+      s.prediction_model != MpcPredictionModel::ltv)
+    fail("prediction_model must be lti or ltv");
+  if (s.tension_reference != MpcTensionReference::zero &&
+      s.tension_reference != MpcTensionReference::static_pose)
+    fail("tension_reference must be zero or static_pose");
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     fail("control period must be finite and > 0 s, got " + format_number(control_period));
 }

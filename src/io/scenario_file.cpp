@@ -12,8 +12,8 @@
 
 #include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/io/robot_file.hpp"
-#include "scenario_trajectory.hpp"
 #include "plant_file.hpp"
+#include "scenario_trajectory.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -27,7 +27,6 @@ constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not
 constexpr long long kMaxMpcVariables = 2000;
 // A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
 constexpr double kMaxPolePeriodProduct = 2.0;
-
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -222,7 +221,8 @@ control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& fi
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
   const std::string path = "controllers.mpc";
   check_keys(node,
-             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate"},
+             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate",
+              "model", "tension_reference", "weight_tension_rate"},
              path, file);
   control::MpcSettings s;
   const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
@@ -251,6 +251,33 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
                  child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors");
   s.weight_tension = read_positive(node, "weight_tension", path, file, "1/N^2");
   s.max_tension_rate = read_positive(node, "max_tension_rate", path, file, "N/s");
+  // The MPC variants (docs/mpc.md); absent keys keep the paper's MPC.
+  if (const YAML::Node model = optional(node, "model"); model.IsDefined()) {
+    const std::string field = child_path(path, "model");
+    const std::string expected = "lti or ltv (the prediction model over the horizon)";
+    const std::string text = model.IsScalar() ? model.Scalar() : std::string();
+    if (text == "lti")
+      s.prediction_model = control::MpcPredictionModel::lti;
+    else if (text == "ltv")
+      s.prediction_model = control::MpcPredictionModel::ltv;
+    else
+      fail(model, field, expected, file);
+  }
+  if (const YAML::Node reference = optional(node, "tension_reference"); reference.IsDefined()) {
+    const std::string field = child_path(path, "tension_reference");
+    const std::string expected =
+        "zero or static (what the tension penalty weight_tension measures tau from)";
+    const std::string text = reference.IsScalar() ? reference.Scalar() : std::string();
+    if (text == "zero")
+      s.tension_reference = control::MpcTensionReference::zero;
+    else if (text == "static")
+      s.tension_reference = control::MpcTensionReference::static_pose;
+    else
+      fail(reference, field, expected, file);
+  }
+  if (const YAML::Node rate = optional(node, "weight_tension_rate"); rate.IsDefined())
+    s.weight_tension_rate = read_number_at_least(rate, child_path(path, "weight_tension_rate"),
+                                                 file, 0.0, false, "1/N^2, on tension changes");
   return s;
 }
 

@@ -181,7 +181,10 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"weight_pose", to_list(s.mpc->weight_pose)},
                 {"weight_velocity", to_list(s.mpc->weight_velocity)},
                 {"weight_tension", s.mpc->weight_tension},
-                {"max_tension_rate", s.mpc->max_tension_rate}};
+                {"max_tension_rate", s.mpc->max_tension_rate},
+                {"model", std::string(control::to_string(s.mpc->prediction_model))},
+                {"tension_reference", std::string(control::to_string(s.mpc->tension_reference))},
+                {"weight_tension_rate", s.mpc->weight_tension_rate}};
   j["controllers"] = c;
   j["tension_distribution"] = {{"wrench_weights", to_list(s.tension.wrench_weights)}};
   // The one controller list (the Python report reads names and labels from here).

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/study.hpp"
 #include "support/paths.hpp"
 
 namespace cdpr::io {
@@ -240,6 +241,18 @@ TEST_F(ScenarioFileTest, MalformedFieldsAreNamed) {
       {"    max_tension_rate: 8.0e5", "    max_tension_rate: 0", "controllers.mpc.max_tension_rate",
        31},
       {"  mpc:", "  lqr:", "controllers.lqr", 26},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    model: nonlinear",
+       "controllers.mpc.model", 32},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    model: [ltv]",
+       "controllers.mpc.model", 32},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    tension_reference: 0",
+       "controllers.mpc.tension_reference", 32},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    weight_tension_rate: -1e-9",
+       "controllers.mpc.weight_tension_rate", 32},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    weight_tension_rate: x",
+       "controllers.mpc.weight_tension_rate", 32},
+      {"    max_tension_rate: 8.0e5", "    max_tension_rate: 8.0e5\n    model_: ltv",
+       "controllers.mpc.model_", 32},
       {"  wrench_weights: [1, 1, 1, 1, 1, 1]", "  wrench_weights: [1, 1, 1, 1, 1, 0]",
        "tension_distribution.wrench_weights[5]", 33},
       {"  wrench_weights: [1, 1, 1, 1, 1, 1]", "  wrench_weights: [1, 1, 1]",
@@ -305,6 +318,40 @@ TEST_F(ScenarioFileTest, ADisturbanceAfterTheRunsEndIsRefused) {
   std::string in_time = no_hold;
   in_time.replace(in_time.find("  - start: 2.0"), 14, "  - start: 5.0");
   EXPECT_DOUBLE_EQ(load_scenario(write(in_time)).simulation.disturbances[0].start, 5.0);
+}
+
+TEST_F(ScenarioFileTest, TheMpcVariantsAreReadAndDefaultToThePapersMpc) {
+  const Scenario paper = load_scenario(write(kBase));
+  ASSERT_TRUE(paper.mpc);
+  const control::MpcSettings defaults;
+  EXPECT_EQ(paper.mpc->prediction_model, control::MpcPredictionModel::lti);
+  EXPECT_EQ(paper.mpc->tension_reference, control::MpcTensionReference::zero);
+  EXPECT_EQ(paper.mpc->weight_tension_rate, 0.0);
+  EXPECT_EQ(defaults.prediction_model, control::MpcPredictionModel::lti);
+  EXPECT_EQ(defaults.tension_reference, control::MpcTensionReference::zero);
+  EXPECT_EQ(defaults.weight_tension_rate, 0.0);
+  const Scenario variant =
+      load_scenario(write(edited("    max_tension_rate: 8.0e5",
+                                 "    max_tension_rate: 8.0e5\n    model: ltv\n"
+                                 "    tension_reference: static\n"
+                                 "    weight_tension_rate: 2.5e-7")));
+  ASSERT_TRUE(variant.mpc);
+  EXPECT_EQ(variant.mpc->prediction_model, control::MpcPredictionModel::ltv);
+  EXPECT_EQ(variant.mpc->tension_reference, control::MpcTensionReference::static_pose);
+  EXPECT_EQ(variant.mpc->weight_tension_rate, 2.5e-7);
+  // scenario.json echoes them (a study's folder says which MPC ran).
+  const std::string echoed = scenario_json(variant, 5.0);
+  EXPECT_NE(echoed.find("\"model\": \"ltv\""), std::string::npos) << echoed;
+  EXPECT_NE(echoed.find("\"tension_reference\": \"static\""), std::string::npos) << echoed;
+  EXPECT_NE(echoed.find("\"weight_tension_rate\": 2.5e-07"), std::string::npos) << echoed;
+  const Scenario explicit_defaults =
+      load_scenario(write(edited("    max_tension_rate: 8.0e5",
+                                 "    max_tension_rate: 8.0e5\n    model: lti\n"
+                                 "    tension_reference: zero\n"
+                                 "    weight_tension_rate: 0")));
+  EXPECT_EQ(explicit_defaults.mpc->prediction_model, control::MpcPredictionModel::lti);
+  EXPECT_EQ(explicit_defaults.mpc->tension_reference, control::MpcTensionReference::zero);
+  EXPECT_EQ(explicit_defaults.mpc->weight_tension_rate, 0.0);
 }
 
 TEST_F(ScenarioFileTest, OneHorizonRuleWithOneMessage) {

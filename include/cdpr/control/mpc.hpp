@@ -17,12 +17,34 @@ enum class MpcQpSolver {
   dense,         //!< qp::DenseSolver: Goldfarb–Idnani dual active set on the general form
 };
 
+//! The prediction model over the horizon (scenario key `model`; docs/mpc.md).
+enum class MpcPredictionModel {
+  lti,  //!< the paper's: the model at the current state held over the whole horizon
+  ltv,  //!< stage 0 at the current state, stage k >= 1 at the reference's pose and twist at
+        //!< t + k·Δt (reference_state() in mpc_prediction.hpp)
+};
+
+//! What the tension penalty K_U is measured from (scenario key `tension_reference`).
+enum class MpcTensionReference {
+  zero,         //!< the paper's: K_U·τ, which pulls every tension towards 0 N
+  static_pose,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the static min-norm tensions at the reference
+                //!< pose of t + (k+1)·Δt plus W⁺·(−d) for the prediction's disturbance wrench d
+};
+
+std::string_view to_string(MpcPredictionModel model);       //!< "lti", "ltv"
+std::string_view to_string(MpcTensionReference reference);  //!< "zero", "static"
+
 struct MpcSettings {
   int horizon = 20;  //!< N >= 2 (the pose one step ahead does not depend on τ₀)
   Vector6 weight_pose = Vector6::Constant(6.0e9);     //!< diagonal of K_Y on pose errors
   Vector6 weight_velocity = Vector6::Constant(1e-2);  //!< diagonal of K_Y on velocity errors
   double weight_tension = 2.0e-5;                     //!< K_U = weight_tension · I
   double max_tension_rate = 8.0e5;                    //!< |τ̇_i| ≤ this, N/s
+  MpcPredictionModel prediction_model = MpcPredictionModel::lti;
+  MpcTensionReference tension_reference = MpcTensionReference::zero;
+  //! w_r >= 0, 1/N²: adds w_r·Σ_{k=0}^{N−1} ‖τ_k − τ_{k−1}‖² to J (τ_{−1} the last applied
+  //! tension); 0 gives the paper's cost.
+  double weight_tension_rate = 0.0;
   MpcQpSolver solver = MpcQpSolver::rate_limited;
   //! Hot start of the rate-limited solver: the last plan and working set moved by this many
   //! stages (docs/performance.md: the plan's tail is stationary in the horizon frame, so 0 needs
