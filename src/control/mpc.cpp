@@ -3,14 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cdpr/control/mpc_prediction.hpp"
+#include "cdpr/control/mpc_time_varying_prediction.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
+#include "mpc_cost_terms.hpp"
+#include "mpc_stage_cache.hpp"
 
 namespace cdpr::control {
 
@@ -103,6 +108,14 @@ struct MpcController::Impl {
         rate_solver(horizon, m, settings.qp),
         distributor(*model) {
     stage_weights << settings.weight_pose, settings.weight_velocity;
+    const bool ltv = settings.prediction_model == MpcPredictionModel::ltv;
+    const bool static_reference = settings.tension_reference == MpcTensionReference::static_pose;
+    if (ltv || static_reference) stage_cache.emplace(*model, dt, horizon, ltv, static_reference);
+    if (ltv) {
+      varying_prediction.emplace(m, horizon);
+      stage_models.assign(static_cast<std::size_t>(horizon), nullptr);
+    }
+    if (static_reference) reference_tensions.setZero(n);
     problem = qp::Problem::zeros(n, n, 0);
     for (int k = 0; k < horizon; ++k) {
       problem.lb.segment(k * m, m) = model->tension_min();
@@ -129,14 +142,27 @@ struct MpcController::Impl {
 
   void set_previous(const VectorX& tau) { previous = tau; }
 
-  //! Model, prediction, reference and the QP terms at this state.
+  //! Model, prediction, reference and the QP terms at this state, for the prediction's
+  //! disturbance wrench `disturbance_wrench` (an observer sets it before this is called).
   void build(double t, const PlatformState& state, const trajectory::Trajectory& reference) {
     problem.lA.head(m) = previous.array() - rate_step;
     problem.uA.head(m) = previous.array() + rate_step;
     discretizer.discretize(state, discrete);
-    prediction.update(discrete);
+    timing.stages_computed = stage_cache ? stage_cache->prepare(t, reference) : 0;
     const MpcState y0 = mpc_state(state);
-    prediction.free_response(y0, free);
+    if (varying_prediction) {
+      // Stage 0 at the measured state, stage k >= 1 at the reference (reference_state()).
+      stage_models[0] = &discrete;
+      for (int k = 1; k < horizon; ++k)
+        stage_models[static_cast<std::size_t>(k)] = &stage_cache->stage(k).model;
+      varying_prediction->update(stage_models.data());
+      varying_prediction->free_response(y0, disturbance_wrench, free);
+    } else {
+      // The LTI model holds over the horizon, so the wrench is part of its constant v.
+      if (!disturbance_wrench.isZero(0.0)) discrete.v.noalias() += discrete.Bd * disturbance_wrench;
+      prediction.update(discrete);
+      prediction.free_response(y0, free);
+    }
     const Vector3 rpy_now = state.pose_vector.tail<3>();
     for (int i = 0; i < horizon; ++i) {
       const trajectory::TrajectorySample ref = reference.sample(t + (i + 1) * dt);
@@ -148,13 +174,33 @@ struct MpcController::Impl {
       w.tail<6>() = ref.velocity;
       residual.segment<12>(12 * i) = free.segment<12>(12 * i) - w;
     }
-    prediction.hessian(stage_weights, settings.weight_tension, problem.H);
-    prediction.gradient(stage_weights, residual, problem.g);
+    if (varying_prediction) {
+      varying_prediction->hessian(stage_weights, settings.weight_tension, problem.H);
+      varying_prediction->gradient(stage_weights, residual, problem.g);
+    } else {
+      prediction.hessian(stage_weights, settings.weight_tension, problem.H);
+      prediction.gradient(stage_weights, residual, problem.g);
+    }
     cost_constant = 0.0;
     for (int i = 0; i < horizon; ++i) {
       const auto r = residual.segment<12>(12 * i);
       cost_constant += r.dot(stage_weights.cwiseProduct(r));
     }
+    if (settings.tension_reference == MpcTensionReference::static_pose) {
+      // τ_k acts towards the pose of t + (k+1)·Δt (stage k+1): there it holds the platform
+      // against gravity and the assumed wrench d, W·τ_ref = −g − d.
+      for (int k = 0; k < horizon; ++k) {
+        const detail::MpcStage& stage = stage_cache->stage(k + 1);
+        auto tau_ref = reference_tensions.segment(k * m, m);
+        tau_ref = stage.static_tension;
+        tau_ref.noalias() -= stage.pseudo_inverse_t.transpose() * disturbance_wrench;
+      }
+      cost_constant +=
+          detail::add_tension_reference(settings.weight_tension, reference_tensions, problem.g);
+    }
+    if (settings.weight_tension_rate > 0.0)
+      cost_constant += detail::add_tension_rate(settings.weight_tension_rate, horizon, previous,
+                                                problem.H, problem.g);
   }
 
   //! Clips τ into the rate window around the previous tension intersected with the limits; when
@@ -194,7 +240,15 @@ struct MpcController::Impl {
   MpcState stage_weights;
   Discretizer discretizer;
   DiscreteModel discrete;
-  CondensedPrediction prediction;
+  CondensedPrediction prediction;                           //!< `model: lti`
+  std::optional<TimeVaryingPrediction> varying_prediction;  //!< `model: ltv`
+  std::vector<const DiscreteModel*> stage_models;           //!< ltv: stage k's model
+  //! Per reference time: LTV stage models, static tensions (ltv or tension_reference: static).
+  std::optional<detail::MpcStageCache> stage_cache;
+  VectorX reference_tensions;  //!< τ_ref stacked over the horizon (tension_reference: static)
+  //! The constant external wrench d the prediction assumes (world frame, N and N·m, the sign of
+  //! sim disturbances): every stage gets + Bd_k·d. Zero for the paper's MPC.
+  Vector6 disturbance_wrench = Vector6::Zero();
   qp::DenseSolver solver;
   qp::RateLimitedSolver rate_solver;
   tension::TensionDistributor distributor;
@@ -242,6 +296,7 @@ void MpcController::reset(double t0, const PlatformState& state,
   s.result.y_bounds.setZero(s.n);
   s.result.y_rows.setZero(s.n);
   s.timing = {};
+  if (s.stage_cache) s.stage_cache->clear();  // a new reference: nothing cached is known to hold
   // Warm-up: solve the QP of the initial state once, here in the set-up, so that the first
   // control step is hot-started like every later one (a cold start changes ≈ 22 constraints of
   // the working set; docs/performance.md). Its answer is not applied.
@@ -353,6 +408,13 @@ double MpcController::last_cost() const {
 }
 
 const VectorX& MpcController::previous_tensions() const { return impl_->previous; }
+
+void MpcController::set_disturbance_wrench(const Vector6& wrench) {
+  if (!wrench.allFinite())
+    throw ArgumentError("MpcController::set_disturbance_wrench: the wrench must be finite");
+  impl_->disturbance_wrench = wrench;
+}
+const Vector6& MpcController::disturbance_wrench() const { return impl_->disturbance_wrench; }
 const MpcSettings& MpcController::settings() const { return impl_->settings; }
 
 }  // namespace cdpr::control

@@ -50,6 +50,38 @@ TEST_F(MpcAllocation, StepAllocatesNothingAfterReset) {
   EXPECT_NE(diag.qp_status, qp::Status::solved);
 }
 
+TEST_F(MpcAllocation, TheVariantsStepAllocatesNothingAfterReset) {
+  // LTV prediction, the static tension reference, the rate weight and a disturbance wrench: the
+  // per-stage cache, the time-varying condensing and the extra cost terms, on a moving reference
+  // (a stage enters the horizon every step) and after a jump in time (all stages recomputed).
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  MpcSettings settings;
+  settings.prediction_model = MpcPredictionModel::ltv;
+  settings.tension_reference = MpcTensionReference::static_pose;
+  settings.weight_tension_rate = 1e-8;
+  MpcController mpc(robot, settings, 1e-3);
+  test::RigidState plant;
+  plant.position = ref.sample(1.0).pose.head<3>();
+  plant.position.z() -= 0.01;
+  plant.twist = ref.sample(1.0).velocity;
+  mpc.reset(1.0, test::to_platform_state(plant), ref);
+  mpc.set_disturbance_wrench((Vector6() << 55, 55, 550, 0, 0, 0).finished());
+  VectorX tau(8);
+  ControlDiagnostics diag;
+  long total = 0;
+  for (int k = 0; k < 100; ++k) {
+    const PlatformState s = test::to_platform_state(plant);
+    total += test::allocations_during([&] { mpc.step(1.0 + k * 1e-3, s, ref, tau, diag); });
+    test::rk4_step(*robot, plant, tau, Vector6::Zero(), 1e-3);
+  }
+  EXPECT_EQ(total, 0);
+  EXPECT_EQ(mpc.last_timing().stages_computed, 1);
+  const PlatformState s = test::to_platform_state(plant);
+  EXPECT_EQ(test::allocations_during([&] { mpc.step(3.0, s, ref, tau, diag); }), 0);
+  EXPECT_EQ(mpc.last_timing().stages_computed, settings.horizon);
+}
+
 TEST_F(MpcAllocation, BuildingTheQpAllocatesNothing) {
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());

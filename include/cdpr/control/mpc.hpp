@@ -67,6 +67,9 @@ std::string_view to_string(MpcTensionSource source);
 struct MpcStepTiming {
   double build_us = 0.0;
   double solve_us = 0.0;
+  //! Horizon stages whose reference data (LTV model, static tensions) this step computed; the
+  //! others came from the per-stage cache (1 on consecutive steps; 0 for the paper's MPC).
+  int stages_computed = 0;
 };
 
 class MpcController final : public Controller {
@@ -93,6 +96,15 @@ class MpcController final : public Controller {
   void set_previous_tensions(const VectorX& tensions);
   //! The tensions the next step's first rate row is measured against (N).
   const VectorX& previous_tensions() const;
+
+  //! The constant external wrench d on the platform that the prediction assumes from the next
+  //! step on (world frame, N and N·m at the reference point, the sign of sim disturbances:
+  //! M·ẍ + C·ẋ = W·τ + g + d): every stage gets + Bd_k·d, and with `tension_reference: static`
+  //! the reference tensions hold it too (+ W⁺·(−d)). Zero after construction (the paper's MPC);
+  //! kept by reset(). A known load (feedforward) or an estimate (offset-free MPC) sets it.
+  //! Throws cdpr::ArgumentError for non-finite values.
+  void set_disturbance_wrench(const Vector6& wrench);
+  const Vector6& disturbance_wrench() const;
 
   //! The canonical QP of the last step, in SI units (variables τ in N, stacked over the horizon):
   //! minimise ½UᵀHU + gᵀU s.t. lb ≤ U ≤ ub (tension limits), lA ≤ A·U ≤ uA (rate rows).
