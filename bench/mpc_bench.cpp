@@ -20,6 +20,7 @@
 
 #include "cdpr/control/mpc.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
+#include "cdpr/control/mpc_time_varying_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 #include "cdpr/sim/simulation.hpp"
@@ -172,10 +173,8 @@ Replay replay(const Recording& rec, const control::MpcSettings& settings, double
   return out;
 }
 
-void replay_benchmark(benchmark::State& st, int strong, control::MpcQpSolver solver) {
+void replay_benchmark(benchmark::State& st, int strong, const control::MpcSettings& settings) {
   const Recording& rec = recording(strong);
-  control::MpcSettings settings;
-  settings.solver = solver;
   Replay last;
   for (auto _ : st) {
     last = replay(rec, settings);
@@ -196,20 +195,53 @@ void replay_benchmark(benchmark::State& st, int strong, control::MpcQpSolver sol
       static_cast<double>(last.factor.appends + last.factor.removals) / steps;
 }
 
+control::MpcSettings with_solver(control::MpcQpSolver solver) {
+  control::MpcSettings settings;
+  settings.solver = solver;
+  return settings;
+}
+//! The MPC variants (docs/mpc.md) on the same recorded states as the paper's MPC.
+control::MpcSettings variant(control::MpcPredictionModel model, control::MpcTensionReference ref,
+                             double weight_tension_rate = 0.0) {
+  control::MpcSettings settings;
+  settings.prediction_model = model;
+  settings.tension_reference = ref;
+  settings.weight_tension_rate = weight_tension_rate;
+  return settings;
+}
+
 void BM_MpcStepPaper(benchmark::State& st) {
-  replay_benchmark(st, 0, control::MpcQpSolver::rate_limited);
+  replay_benchmark(st, 0, with_solver(control::MpcQpSolver::rate_limited));
 }
 void BM_MpcStepStrongGust(benchmark::State& st) {
-  replay_benchmark(st, 1, control::MpcQpSolver::rate_limited);
+  replay_benchmark(st, 1, with_solver(control::MpcQpSolver::rate_limited));
 }
 void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
-  replay_benchmark(st, 0, control::MpcQpSolver::dense);
+  replay_benchmark(st, 0, with_solver(control::MpcQpSolver::dense));
+}
+// model: ltv (N = 20, m = 8): target median <= 100 µs per step (docs/mpc.md).
+void BM_MpcStepPaperLtv(benchmark::State& st) {
+  replay_benchmark(st, 0,
+                   variant(control::MpcPredictionModel::ltv, control::MpcTensionReference::zero));
+}
+void BM_MpcStepPaperStaticReference(benchmark::State& st) {
+  replay_benchmark(
+      st, 0, variant(control::MpcPredictionModel::lti, control::MpcTensionReference::static_pose));
+}
+void BM_MpcStepPaperLtvStaticRate(benchmark::State& st) {
+  replay_benchmark(
+      st, 0,
+      variant(control::MpcPredictionModel::ltv, control::MpcTensionReference::static_pose, 1e-9));
 }
 BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepPaperDenseSolver)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MpcStepPaperLtv)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcStepPaperStaticReference)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MpcStepPaperLtvStaticRate)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are measured on).
+// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are
+// measured on).
 void BM_MpcStep400AroundGust(benchmark::State& st) {
   const Recording& rec = recording(static_cast<int>(st.range(0)));
   Replay last;
@@ -298,6 +330,62 @@ BENCHMARK(BM_MpcBuild)
     ->Arg(30)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
+
+// LTV condensing alone (N = 20, m = 8): E's row blocks, H through the cost-to-go, g; the stage
+// models given (what the per-stage cache hands over).
+void BM_MpcBuildLtv(benchmark::State& st) {
+  const int N = static_cast<int>(st.range(0));
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  control::Discretizer discretizer(*robot, kPeriod);
+  std::vector<control::DiscreteModel> models;
+  std::vector<const control::DiscreteModel*> stages;
+  for (int k = 0; k < N; ++k) {
+    models.push_back(discretizer.make_model());
+    discretizer.discretize(control::reference_state(ref.sample(1.0 + k * kPeriod)), models.back());
+  }
+  for (const control::DiscreteModel& m : models) stages.push_back(&m);
+  control::TimeVaryingPrediction prediction(8, N);
+  MatrixX H(8 * N, 8 * N);
+  VectorX g(8 * N), free(12 * N);
+  control::MpcState weights;
+  weights << Vector6::Constant(6e9), Vector6::Constant(1e-2);
+  const control::MpcState y0 = control::mpc_state(control::reference_state(ref.sample(1.0)));
+  for (auto _ : st) {
+    prediction.update(stages.data());
+    prediction.free_response(y0, Vector6::Zero(), free);
+    prediction.hessian(weights, 2e-5, H);
+    prediction.gradient(weights, free, g);
+    benchmark::DoNotOptimize(H.data());
+    benchmark::DoNotOptimize(g.data());
+  }
+}
+BENCHMARK(BM_MpcBuildLtv)
+    ->ArgName("N")
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(30)
+    ->Arg(50)
+    ->Unit(benchmark::kMicrosecond);
+
+// What the LTV per-stage cache saves: discretising all N − 1 reference stages every step (no
+// cache) against the one entering the horizon (the cache), N = 20.
+void BM_MpcLtvStageModels(benchmark::State& st) {
+  const int discretised = static_cast<int>(st.range(0));
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  control::Discretizer discretizer(*robot, kPeriod);
+  control::DiscreteModel dm = discretizer.make_model();
+  double t = 1.0;
+  for (auto _ : st) {
+    for (int k = 1; k <= discretised; ++k) {
+      discretizer.discretize(control::reference_state(ref.sample(t + k * kPeriod)), dm);
+      benchmark::DoNotOptimize(dm.B.data());
+    }
+    t += kPeriod;
+  }
+}
+BENCHMARK(BM_MpcLtvStageModels)->ArgName("stages")->Arg(1)->Arg(19)->Unit(benchmark::kMicrosecond);
 
 // Model evaluation: the discrete model (cable state, dynamics, M⁻¹) at one state.
 void BM_MpcDiscretize(benchmark::State& st) {

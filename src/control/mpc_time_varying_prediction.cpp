@@ -12,32 +12,25 @@ TimeVaryingPrediction::TimeVaryingPrediction(int num_inputs, int horizon)
     throw ArgumentError("TimeVaryingPrediction: need num_inputs >= 1 and horizon >= 1, got " +
                         std::to_string(num_inputs) + " and " + std::to_string(horizon));
   stages_.assign(static_cast<std::size_t>(horizon), nullptr);
-  markov_rows_ = MatrixX::Zero(kMpcStateSize, row_offset(horizon));
-  weighted_input_ = MpcInputMatrix::Zero(kMpcStateSize, num_inputs);
+  sweep_ = MatrixX::Zero(num_inputs, 18);
 }
 
 void TimeVaryingPrediction::update(const DiscreteModel* const* stages) {
   const int m = num_inputs_;
+  // The message is built only on failure: update() runs every control step.
+  const auto fail = [](int k, const std::string& what) {
+    throw ArgumentError("TimeVaryingPrediction::update: stage " + std::to_string(k) + " " + what);
+  };
   for (int k = 0; k < horizon_; ++k) {
     const DiscreteModel* stage = stages[k];
-    if (stage == nullptr)
-      throw ArgumentError("TimeVaryingPrediction::update: stage " + std::to_string(k) +
-                          " has no model");
+    if (stage == nullptr) fail(k, "has no model");
     if (stage->B.cols() != m)
-      throw ArgumentError("TimeVaryingPrediction::update: B of stage " + std::to_string(k) +
-                          " has " + std::to_string(stage->B.cols()) + " columns, expected " +
-                          std::to_string(m));
+      fail(k, "has a B with " + std::to_string(stage->B.cols()) + " columns, expected " +
+                  std::to_string(m));
+    if (!stage->A.topLeftCorner<6, 6>().isIdentity(0.0) ||
+        !stage->A.bottomLeftCorner<6, 6>().isZero(0.0) || !stage->B.topRows<6>().isZero(0.0))
+      fail(k, "is not of the form A = [I, *; 0, *], B = [0; *] by 6-row blocks (eqs. 10-13)");
     stages_[static_cast<std::size_t>(k)] = stage;
-  }
-  // E_row(l) = [A_l·E_row(l−1), B_l]: one 12×12 by 12×l·m product per stage. Coefficient-based
-  // (lazy) products: at these sizes Eigen's blocked GEMM costs more in set-up than in flops.
-  markov_rows_.leftCols(m) = stages_[0]->B;
-  for (int l = 1; l < horizon_; ++l) {
-    const DiscreteModel& stage = *stages_[static_cast<std::size_t>(l)];
-    const auto previous = markov_rows_.middleCols(row_offset(l - 1), l * m);
-    auto current = markov_rows_.middleCols(row_offset(l), (l + 1) * m);
-    current.leftCols(l * m).noalias() = stage.A.lazyProduct(previous);
-    current.rightCols(m) = stage.B;
   }
 }
 
@@ -62,30 +55,111 @@ void TimeVaryingPrediction::forced_response(const VectorX& inputs, VectorX& out)
   }
 }
 
+namespace {
+
+//! The hessian's sweep (see the header) for m = M (Eigen::Dynamic: any m), on Qᵀ (m×12) rather
+//! than Q: every product then runs down contiguous m-long columns (Qᵀ·A, Qᵀ·B), which vectorises
+//! along m, and at fixed M the compiler keeps a column in registers (as CondensedPrediction).
+//! Coefficient-based (lazy) products throughout: at m×6 by 6×m Eigen would otherwise pick its
+//! blocked GEMM, whose packing costs more than the flops (measured: 40 % of the build).
+template <int M>
+void hessian_sweep(const std::vector<const DiscreteModel*>& stages, const MpcState& weights, int m,
+                   MpcStateMatrix& cost_to_go, Matrix6& x_pv, Matrix6& x_vv, double* sweep,
+                   MatrixX& hessian) {
+  using Cols6 = Eigen::Matrix<double, M, 6>;
+  using Block = Eigen::Matrix<double, M, M>;
+  using Strided = Eigen::OuterStride<>;
+  const int horizon = static_cast<int>(stages.size());
+  const Eigen::Index ld = hessian.rows();
+  // 2·Qᵀ: its pose columns (constant along a sweep) and twist columns, ping-ponged.
+  Eigen::Map<Cols6> qt_pose(sweep, m, 6);
+  double* twist_buffers[2] = {sweep + 6 * m, sweep + 12 * m};
+  const auto twist_rows = [m](const DiscreteModel& stage) {  // B's lower 6 rows, 6×m
+    return Eigen::Map<const Eigen::Matrix<double, 6, M>, 0, Strided>(stage.B.data() + 6, 6, m,
+                                                                     Strided(kMpcStateSize));
+  };
+  MpcStateMatrix& S = cost_to_go;
+  S.setZero();
+  S.diagonal() = weights;
+  for (int l = horizon - 1; l >= 0; --l) {
+    if (l + 1 < horizon) {
+      // S ← K + AᵀSA with A = [I, P; 0, V]: the pose block of S stays, the rest is six 6×6
+      // products (S symmetric: the lower-left block is the upper-right one transposed).
+      const MpcStateMatrix& A = stages[static_cast<std::size_t>(l + 1)]->A;
+      const auto P = A.block<6, 6>(0, 6);
+      const auto V = A.block<6, 6>(6, 6);
+      x_pv.noalias() = S.topLeftCorner<6, 6>() * P;
+      x_pv.noalias() += S.topRightCorner<6, 6>() * V;
+      x_vv.noalias() = S.bottomLeftCorner<6, 6>() * P;
+      x_vv.noalias() += S.bottomRightCorner<6, 6>() * V;
+      S.topRightCorner<6, 6>() = x_pv;
+      S.bottomLeftCorner<6, 6>() = x_pv.transpose();
+      S.bottomRightCorner<6, 6>().noalias() = P.transpose() * x_pv;
+      S.bottomRightCorner<6, 6>().noalias() += V.transpose() * x_vv;
+      S.diagonal() += weights;
+    }
+    // 2·(Q_l^l)ᵀ = 2·B_lᵀ·S_l = 2·B_l,twistᵀ·S_l(twist, :).
+    const auto b_l = twist_rows(*stages[static_cast<std::size_t>(l)]);
+    int current = 0;
+    qt_pose.noalias() = b_l.transpose().lazyProduct(2.0 * S.bottomLeftCorner<6, 6>());
+    Eigen::Map<Cols6>(twist_buffers[current], m, 6).noalias() =
+        b_l.transpose().lazyProduct(2.0 * S.bottomRightCorner<6, 6>());
+    for (int j = l; j >= 0; --j) {
+      const DiscreteModel& stage = *stages[static_cast<std::size_t>(j)];
+      const Eigen::Map<Cols6> qt_twist(twist_buffers[current], m, 6);
+      // H(l, j) = Q_jᵀ·B_j (row block l, column block j: the lower triangle), mirrored above.
+      Eigen::Map<Block, 0, Strided> lower(hessian.data() + j * m * ld + l * m, m, m, Strided(ld));
+      lower.noalias() = qt_twist.lazyProduct(twist_rows(stage));
+      if (j < l) {
+        Eigen::Map<Block, 0, Strided> upper(hessian.data() + l * m * ld + j * m, m, m, Strided(ld));
+        upper = lower.transpose();
+      } else {
+        // B_lᵀ·2S_l·B_l rounds differently above and below its diagonal: mirror one triangle so
+        // that H is exactly symmetric (the QP dump and the Cholesky see one matrix).
+        for (int a = 0; a < m; ++a)
+          for (int b = a + 1; b < m; ++b) lower(a, b) = lower(b, a);
+      }
+      if (j == 0) break;
+      // Q_{j−1}ᵀ = Q_jᵀ·A_j: pose columns unchanged, twist columns Q_poseᵀ·P + Q_twistᵀ·V.
+      Eigen::Map<Cols6> next(twist_buffers[1 - current], m, 6);
+      next.noalias() = qt_pose.lazyProduct(stage.A.block<6, 6>(0, 6));
+      next.noalias() += qt_twist.lazyProduct(stage.A.block<6, 6>(6, 6));
+      current = 1 - current;
+    }
+  }
+}
+
+}  // namespace
+
 void TimeVaryingPrediction::hessian(const MpcState& stage_weights, double input_weight,
                                     MatrixX& hessian) {
   const int m = num_inputs_;
-  // Backwards over l: S_l, then column block l of the upper triangle,
-  // H(0…l, l) = E_row(l)ᵀ·(2·S_l·B_l), mirrored into row block l of the lower triangle.
-  cost_to_go_.setZero();
-  cost_to_go_.diagonal() = stage_weights;
-  for (int l = horizon_ - 1; l >= 0; --l) {
-    if (l + 1 < horizon_) {
-      const MpcStateMatrix& next = stages_[static_cast<std::size_t>(l + 1)]->A;
-      scratch_.noalias() = cost_to_go_.lazyProduct(next);
-      cost_to_go_.noalias() = next.transpose().lazyProduct(scratch_);
-      cost_to_go_.diagonal() += stage_weights;
-    }
-    weighted_input_.noalias() =
-        (2.0 * cost_to_go_).lazyProduct(stages_[static_cast<std::size_t>(l)]->B);
-    const Eigen::Index rows = static_cast<Eigen::Index>(l + 1) * m;
-    hessian.block(0, l * m, rows, m).noalias() =
-        markov_rows_.middleCols(row_offset(l), rows).transpose().lazyProduct(weighted_input_);
-    hessian.block(l * m, 0, m, l * m) = hessian.block(0, l * m, l * m, m).transpose();
-    // The diagonal block B_lᵀ·2S_l·B_l rounds differently above and below its diagonal: mirror
-    // the upper triangle so that H is exactly symmetric.
-    for (int a = 0; a < m; ++a)
-      for (int b = a + 1; b < m; ++b) hessian(l * m + b, l * m + a) = hessian(l * m + a, l * m + b);
+  double* sweep = sweep_.data();
+  switch (m) {
+    case 6:
+      hessian_sweep<6>(stages_, stage_weights, m, cost_to_go_, scratch_pv_, scratch_vv_, sweep,
+                       hessian);
+      break;
+    case 7:
+      hessian_sweep<7>(stages_, stage_weights, m, cost_to_go_, scratch_pv_, scratch_vv_, sweep,
+                       hessian);
+      break;
+    case 8:
+      hessian_sweep<8>(stages_, stage_weights, m, cost_to_go_, scratch_pv_, scratch_vv_, sweep,
+                       hessian);
+      break;
+    case 10:
+      hessian_sweep<10>(stages_, stage_weights, m, cost_to_go_, scratch_pv_, scratch_vv_, sweep,
+                        hessian);
+      break;
+    case 12:
+      hessian_sweep<12>(stages_, stage_weights, m, cost_to_go_, scratch_pv_, scratch_vv_, sweep,
+                        hessian);
+      break;
+    default:
+      hessian_sweep<Eigen::Dynamic>(stages_, stage_weights, m, cost_to_go_, scratch_pv_,
+                                    scratch_vv_, sweep, hessian);
+      break;
   }
   hessian.diagonal().array() += 2.0 * input_weight;
 }
@@ -106,10 +180,15 @@ void TimeVaryingPrediction::gradient(const MpcState& stage_weights, const Vector
 }
 
 MatrixX TimeVaryingPrediction::prediction_matrix_E() const {
+  const int m = num_inputs_;
   MatrixX E = MatrixX::Zero(num_outputs(), num_variables());
-  for (int i = 0; i < horizon_; ++i)
-    for (int j = 0; j <= i; ++j)
-      E.block(i * kMpcStateSize, j * num_inputs_, kMpcStateSize, num_inputs_) = block_E(i, j);
+  for (int i = 0; i < horizon_; ++i) {
+    const DiscreteModel& stage = *stages_[static_cast<std::size_t>(i)];
+    if (i > 0)
+      E.block(i * kMpcStateSize, 0, kMpcStateSize, i * m) =
+          stage.A * E.block((i - 1) * kMpcStateSize, 0, kMpcStateSize, i * m);
+    E.block(i * kMpcStateSize, i * m, kMpcStateSize, m) = stage.B;
+  }
   return E;
 }
 

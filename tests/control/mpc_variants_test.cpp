@@ -294,6 +294,10 @@ TEST(MpcVariants, TimeVaryingCondensingWithEqualStagesIsTheLtiCondensing) {
   EXPECT_THROW(TimeVaryingPrediction(0, 5), ArgumentError);
   const std::vector<const DiscreteModel*> missing(kHorizon, nullptr);
   EXPECT_THROW(varying.update(missing.data()), ArgumentError);
+  DiscreteModel unstructured = dm;  // the products rely on A = [I, *; 0, *], B = [0; *]
+  unstructured.A(7, 1) = 1e-3;
+  const std::vector<const DiscreteModel*> wrong(kHorizon, &unstructured);
+  EXPECT_THROW(varying.update(wrong.data()), ArgumentError);
 }
 
 TEST(MpcVariants, LtvQpIsTheExplicitOneOnAMovingTurningReference) {

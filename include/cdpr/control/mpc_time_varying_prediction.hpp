@@ -11,11 +11,14 @@
 //!   E(i, j) = A_i·A_{i−1}⋯A_{j+1}·B_j   (i ≥ j; E(j, j) = B_j),
 //!
 //! and the QP terms are those of the LTI prediction, H = 2·(EᵀK_Y·E + K_U), g = 2·EᵀK_Y·r.
-//! Nothing here is O(N³): the row blocks of E by E_row(l) = [A_l·E_row(l−1), B_l]; H's block
-//! (j, l), j ≤ l, by H(j, l) = 2·E(l, j)ᵀ·S_l·B_l with the cost-to-go S_{N−1} = K_Y,
-//! S_l = K_Y + A_{l+1}ᵀ·S_{l+1}·A_{l+1} (so that Σ_{i≥l} E(i, j)ᵀ·K_Y·E(i, l) collapses to one
-//! product); g by the costate q_{N−1} = K_Y·r_{N−1}, q_j = K_Y·r_j + A_{j+1}ᵀ·q_{j+1},
-//! g_j = 2·B_jᵀ·q_j. With every stage equal this is CondensedPrediction's answer to rounding.
+//! E is never formed per step and nothing is O(N³). With the cost-to-go S_{N−1} = K_Y,
+//! S_l = K_Y + A_{l+1}ᵀ·S_{l+1}·A_{l+1}, the sum Σ_{i≥l} E(i, j)ᵀ·K_Y·E(i, l) collapses to
+//! H(j, l) = 2·B_jᵀ·Q_j^l for j ≤ l, with Q_l^l = S_l·B_l and Q_{j−1}^l = A_jᵀ·Q_j^l: per block
+//! one Aᵀ by 12×m product and one m×6 by 6×m (B's pose rows are zero), N(N+1)/2 blocks. The
+//! structure of A (pose rows [I, Δt·G], zero lower-left block) leaves Q's pose rows unchanged
+//! under Aᵀ, so only its twist rows are updated. g by the costate q_{N−1} = K_Y·r_{N−1},
+//! q_j = K_Y·r_j + A_{j+1}ᵀ·q_{j+1}, g_j = 2·B_jᵀ·q_j. With every stage equal this is
+//! CondensedPrediction's answer to rounding.
 #include <vector>
 
 #include "cdpr/control/mpc_prediction.hpp"
@@ -33,8 +36,9 @@ class TimeVaryingPrediction {
   int num_outputs() const { return horizon_ * kMpcStateSize; }  //!< 12·N
 
   //! Takes stage k's model from stages[k], k = 0 … N−1 (pointers, kept until the next update: the
-  //! caller owns the models and keeps them alive and unchanged), and forms the row blocks of E.
-  //! Throws cdpr::ArgumentError for a null pointer or a B with the wrong number of columns.
+  //! caller owns the models and keeps them alive and unchanged). Throws cdpr::ArgumentError for a
+  //! null pointer, a B with the wrong number of columns, or a model without the structure of
+  //! eqs. (10)–(13) that the products use (A = [I, ·; 0, ·] by 6×6 blocks, B = [0; ·]).
   void update(const DiscreteModel* const* stages);
 
   //! Φ·y_0 + F (12·N) for the disturbance wrench d (world frame, N and N·m): iterates
@@ -52,27 +56,16 @@ class TimeVaryingPrediction {
   void gradient(const MpcState& stage_weights, const VectorX& residual, VectorX& gradient);
 
   const DiscreteModel& stage(int k) const { return *stages_[static_cast<std::size_t>(k)]; }
-  //! Block (i, j), i ≥ j, of E (12×m), a view into the stored row blocks.
-  auto block_E(int i, int j) const {
-    return markov_rows_.middleCols(row_offset(i) + j * num_inputs_, num_inputs_);
-  }
 
-  //! The explicit E (12N×Nm; allocates: tests and inspection, not per step).
+  //! The explicit E (12N×Nm) by E(i, j) = A_i·E(i−1, j) (allocates: tests and inspection).
   MatrixX prediction_matrix_E() const;
 
  private:
-  //! First column of row block l in markov_rows_: m·l(l+1)/2.
-  Eigen::Index row_offset(int l) const {
-    return static_cast<Eigen::Index>(num_inputs_) * l * (l + 1) / 2;
-  }
-
   int num_inputs_, horizon_;
   std::vector<const DiscreteModel*> stages_;
-  //! Row blocks of E side by side: row block l = [E(l, 0) … E(l, l)] (12×(l+1)·m).
-  MatrixX markov_rows_;
   MpcStateMatrix cost_to_go_ = MpcStateMatrix::Zero();  //!< S_l of the hessian recursion
-  MpcStateMatrix scratch_ = MpcStateMatrix::Zero();
-  MpcInputMatrix weighted_input_;        //!< 2·S_l·B_l (12×m)
+  Matrix6 scratch_pv_ = Matrix6::Zero(), scratch_vv_ = Matrix6::Zero();
+  MatrixX sweep_;                        //!< 2·(Q_j^l)ᵀ (m×12, + m×6) in the hessian's sweep
   MpcState costate_ = MpcState::Zero();  //!< q_j of the gradient recursion
 };
 
