@@ -6,7 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cdpr/control/mpc.hpp"
