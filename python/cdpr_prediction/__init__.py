@@ -5,9 +5,10 @@
   LTI and LTV: the mean over the samples (line) and the band up to the max.
 - fig_error_vs_speed.png/.svg: the last-stage errors of each sample against the platform's speed
   (e_trans) and angular speed (e_rot), both models.
-- fig_error_vs_position.png/.svg: the last-stage e_trans and e_rot of each sample at its position
-  (y, z: the facade plane), LTI and LTV on one colour scale, on the sweep's run when there is
-  one, else on the run's.
+- fig_error_vs_position.png/.svg: the last-stage e_trans and e_rot of each sample at its position,
+  projected on the plane of the two position axes the run spans most (y-z, the facade, for the
+  stand-in's sweep), LTI and LTV on one colour scale, on the sweep's run when there is one, else
+  on the run's.
 """
 
 import json
@@ -130,6 +131,8 @@ def figure_speed(summary, errors, samples, directory):
 
 
 def figure_position(summary, errors, samples, directory, source):
+    spans = {axis: float(np.ptp(samples[axis])) for axis in ("x", "y", "z")}
+    across, up = sorted(sorted(spans, key=spans.get, reverse=True)[:2], key="xyz".index)
     figure, panels = plt.subplots(2, 2, figsize=(11, 8), layout="constrained", sharex=True, sharey=True)
     for row, (index, scale, unit, what) in enumerate(((0, 1e6, "µm", "e_trans"), (1, 1e6, "µrad", "e_rot"))):
         values = [errors[model][index][:, -1] * scale for model in MODELS]
@@ -138,18 +141,18 @@ def figure_position(summary, errors, samples, directory, source):
         for column, (model, v) in enumerate(zip(MODELS, values)):
             panel = panels[row][column]
             order = np.argsort(v)  # the largest on top
-            image = panel.scatter(samples["y"][order], samples["z"][order], c=v[order], s=8, cmap="viridis", vmin=low, vmax=high)
+            image = panel.scatter(samples[across][order], samples[up][order], c=v[order], s=8, cmap="viridis", vmin=low, vmax=high)
             panel.set_title(f"{model.upper()}: last-stage {what}", fontsize=9)
             panel.set_aspect("equal")
             panel.grid(alpha=0.3)
             if row == 1:
-                panel.set_xlabel("y [m]")
+                panel.set_xlabel(f"{across} [m]")
             if column == 0:
-                panel.set_ylabel("z [m]")
+                panel.set_ylabel(f"{up} [m]")
         figure.colorbar(image, ax=list(panels[row]), shrink=0.9, label=f"{what} [{unit}]")
     figure.suptitle(
         f"{os.path.basename(source['scenario'])}: error {int(summary['horizon']) * float(summary['time_step']) * 1e3:g} ms "
-        "ahead over the positions (facade plane y-z)",
+        f"ahead over the positions ({across}-{up} plane)",
         fontsize=10,
     )
     _save(figure, directory, "fig_error_vs_position")
