@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cdpr/qp/dense_solver.hpp"
+#include "cdpr/qp/rate_limited_solver.hpp"
 #include "qp_problems.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -38,6 +39,26 @@ TEST_F(DenseSolverNoAllocation, MpcLikeSolvesAllocateNothing) {
   EXPECT_EQ(res.status, Status::solved);
   EXPECT_EQ(allocations_during([&] { solver.solve(mpc.problem, guess, res); }), 0);
   EXPECT_EQ(res.status, Status::solved);
+}
+
+TEST_F(DenseSolverNoAllocation, RateLimitedHotStartsUnderNoiseAllocateNothing) {
+  // Noisy gradients on the MPC-like QP: hot starts with many working-set changes, through the
+  // partial gradient updates, per-chain re-cuts and factor edits a noisy MPC step takes.
+  test::MpcLikeQp mpc = test::mpc_like_qp(9);
+  ASSERT_TRUE(RateLimitedSolver::has_rate_structure(mpc.problem, 8));
+  RateLimitedSolver solver(20, 8);
+  Result res;
+  ASSERT_EQ(solver.solve(mpc.problem, res), Status::solved);
+  const VectorX g0 = mpc.problem.g;
+  test::Rng rng(19);
+  int changes = 0;
+  for (int k = 0; k < 10; ++k) {
+    mpc.problem.g = g0 + 0.2 * g0.lpNorm<Eigen::Infinity>() * rng.normal_vector(160);
+    EXPECT_EQ(allocations_during([&] { solver.solve_shifted(mpc.problem, res, 0); }), 0) << k;
+    EXPECT_EQ(res.status, Status::solved) << k;
+    changes += res.iterations;
+  }
+  EXPECT_GT(changes, 50) << "the sequence should change many constraints";
 }
 
 TEST_F(DenseSolverNoAllocation, TensionSolvesAllocateNothing) {
