@@ -253,7 +253,7 @@ void BM_MpcStepStrongGust(benchmark::State& st) {
   replay_benchmark(st, 1, with_solver(control::MpcQpSolver::rate_limited));
 }
 void BM_MpcStepPaperNoisy(benchmark::State& st) {
-  replay_benchmark(st, kPaperNoisy, control::MpcQpSolver::rate_limited);
+  replay_benchmark(st, kPaperNoisy, with_solver(control::MpcQpSolver::rate_limited));
 }
 void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
   replay_benchmark(st, 0, with_solver(control::MpcQpSolver::dense));
