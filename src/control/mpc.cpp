@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "cdpr/control/mpc_prediction.hpp"
@@ -49,6 +50,10 @@ void validate(const MpcSettings& s, double control_period) {
     fail("max_tension_rate must be finite and > 0 N/s, got " + format_number(s.max_tension_rate));
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     fail("control period must be finite and > 0 s, got " + format_number(control_period));
+  // d̂ comes from the observer: offset-free needs one.
+  if (s.offset_free && s.estimator == MpcEstimator::none)
+    fail("offset_free needs an estimator (estimator = kalman)");
+  if (s.estimator == MpcEstimator::kalman) s.observer.validate();
 }
 
 double microseconds(std::chrono::steady_clock::time_point a,
@@ -96,6 +101,7 @@ struct MpcController::Impl {
     guess.bounds.setZero(n);
     guess.rows.setZero(n);
     result.x.setZero(n);
+    if (settings.estimator == MpcEstimator::kalman) observer.emplace(*model, settings.observer, dt);
   }
 
   void set_previous(const VectorX& tau) { previous = tau; }
@@ -105,6 +111,8 @@ struct MpcController::Impl {
     problem.lA.head(m) = previous.array() - rate_step;
     problem.uA.head(m) = previous.array() + rate_step;
     discretizer.discretize(state, discrete);
+    // Offset-free: the estimated external wrench acts at every stage, y⁺ = A·y + B·τ + v + Bd·d.
+    if (settings.offset_free) discrete.v.noalias() += discrete.Bd * disturbance_wrench;
     prediction.update(discrete);
     const MpcState y0 = mpc_state(state);
     prediction.free_response(y0, free);
@@ -126,6 +134,19 @@ struct MpcController::Impl {
       const auto r = residual.segment<12>(12 * i);
       cost_constant += r.dot(stage_weights.cwiseProduct(r));
     }
+  }
+
+  //! The state the QP starts from: the measurement, or the observer's estimate after one tick
+  //! (predicted with the tension applied over the last period, corrected with the measurement).
+  const PlatformState& qp_state(double t, const PlatformState& measured) {
+    if (!observer) return measured;
+    // reset() estimated the state of its own instant: a step at that instant brings nothing new.
+    if (std::abs(t - observer_time) > 0.5 * dt) {
+      observer->update(measured, previous);
+      observer_time = t;
+    }
+    if (settings.offset_free) disturbance_wrench = observer->disturbance();
+    return observer->estimated_state();
   }
 
   //! Clips τ into the rate window around the previous tension intersected with the limits; when
@@ -181,6 +202,9 @@ struct MpcController::Impl {
   VectorX applied;     //!< tension applied at this step
   MpcTensionSource source = MpcTensionSource::qp_solution;
   MpcStepTiming timing;
+  std::optional<MpcObserver> observer;           //!< estimator = kalman
+  double observer_time = 0.0;                    //!< instant of the observer's estimate, s
+  Vector6 disturbance_wrench = Vector6::Zero();  //!< d in the prediction (offset_free), N, N·m
 };
 
 MpcController::MpcController(std::shared_ptr<const model::RobotModel> model, MpcSettings settings,
@@ -213,10 +237,15 @@ void MpcController::reset(double t0, const PlatformState& state,
   s.result.y_bounds.setZero(s.n);
   s.result.y_rows.setZero(s.n);
   s.timing = {};
+  s.disturbance_wrench.setZero();
+  if (s.observer) {
+    s.observer->reset(state);
+    s.observer_time = t0;
+  }
   // Warm-up: solve the QP of the initial state once, here in the set-up, so that the first
   // control step is hot-started like every later one (a cold start changes ≈ 22 constraints of
   // the working set; docs/performance.md). Its answer is not applied.
-  s.build(t0, state, reference);
+  s.build(t0, s.qp_state(t0, state), reference);
   if (s.settings.solver == MpcQpSolver::rate_limited) {
     s.rate_solver.solve(s.problem, s.result);
     s.have_guess = s.result.status == qp::Status::solved;
@@ -241,7 +270,7 @@ void MpcController::step(double t, const PlatformState& state,
   Impl& s = *impl_;
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  s.build(t, state, reference);
+  s.build(t, s.qp_state(t, state), reference);
   const auto t_built = clock::now();
   if (s.settings.solver == MpcQpSolver::rate_limited) {
     // Hot start: the last plan shifted by one stage with its working set (the solver keeps both).
@@ -325,5 +354,9 @@ double MpcController::last_cost() const {
 
 const VectorX& MpcController::previous_tensions() const { return impl_->previous; }
 const MpcSettings& MpcController::settings() const { return impl_->settings; }
+const MpcObserver* MpcController::observer() const {
+  return impl_->observer ? &*impl_->observer : nullptr;
+}
+const Vector6& MpcController::disturbance_wrench() const { return impl_->disturbance_wrench; }
 
 }  // namespace cdpr::control

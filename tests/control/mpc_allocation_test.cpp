@@ -50,6 +50,34 @@ TEST_F(MpcAllocation, StepAllocatesNothingAfterReset) {
   EXPECT_NE(diag.qp_status, qp::Status::solved);
 }
 
+// The offset-free MPC with its Kalman filter (pose and twist measured, so both correction paths
+// run): the observer's tick allocates nothing either.
+TEST_F(MpcAllocation, OffsetFreeStepWithTheObserverAllocatesNothing) {
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  for (const double velocity_noise : {0.0, 1e-3}) {
+    MpcSettings settings;
+    settings.estimator = MpcEstimator::kalman;
+    settings.offset_free = true;
+    settings.observer.velocity_noise = velocity_noise;
+    MpcController mpc(robot, settings, 1e-3);
+    test::RigidState plant;
+    plant.position = ref.sample(0.0).pose.head<3>();
+    mpc.reset(0.0, test::to_platform_state(plant), ref);
+    Vector6 push;
+    push << 100.0, 0.0, -200.0, 0.0, 0.0, 0.0;
+    VectorX tau(8);
+    ControlDiagnostics diag;
+    long total = 0;
+    for (int k = 0; k < 50; ++k) {
+      const PlatformState s = test::to_platform_state(plant);
+      total += test::allocations_during([&] { mpc.step(k * 1e-3, s, ref, tau, diag); });
+      test::rk4_step(*robot, plant, tau, push, 1e-3);
+    }
+    EXPECT_EQ(total, 0) << "velocity_noise " << velocity_noise;
+  }
+}
+
 TEST_F(MpcAllocation, BuildingTheQpAllocatesNothing) {
   const auto robot = test::standin_robot();
   const trajectory::LineTrajectory ref(test::paper_trajectory());

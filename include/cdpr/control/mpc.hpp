@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/control/mpc_observer.hpp"
 #include "cdpr/qp/problem.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 
@@ -15,6 +16,12 @@ enum class MpcQpSolver {
   rate_limited,  //!< qp::RateLimitedSolver: primal active set on the bound/rate structure, hot
                  //!< start
   dense,         //!< qp::DenseSolver: Goldfarb–Idnani dual active set on the general form
+};
+
+//! What the MPC builds its QP from (docs/mpc.md, "Estimator and offset-free MPC").
+enum class MpcEstimator {
+  none,    //!< the measured state as it is (the paper)
+  kalman,  //!< MpcObserver: a Kalman filter on [y; d] that measures the pose (and the twist)
 };
 
 struct MpcSettings {
@@ -29,6 +36,13 @@ struct MpcSettings {
   //! fewer working-set changes than the textbook shift by 1).
   int warm_start_shift = 0;
   qp::Settings qp;
+  //! The state the QP starts from: the measurement (none) or the observer's estimate (kalman).
+  MpcEstimator estimator = MpcEstimator::none;
+  MpcObserverSettings observer;  //!< used with estimator = kalman
+  //! The observer's disturbance-wrench estimate d̂ enters every stage of the prediction
+  //! (v + Bd·d̂), so a constant push or model error leaves no steady-state error from d. Needs
+  //! estimator = kalman.
+  bool offset_free = false;
 };
 
 //! Where the applied tension of a step came from (docs/mpc.md, "When the QP fails").
@@ -89,6 +103,12 @@ class MpcController final : public Controller {
   //! cost() of the last QP answer (meaningful when it solved).
   double last_cost() const;
   const MpcSettings& settings() const;
+  //! The state estimator (estimator = kalman), or null; its estimate is what the last QP
+  //! started from.
+  const MpcObserver* observer() const;
+  //! The disturbance wrench the prediction used at the last step (N, N·m, world frame); zero
+  //! unless offset_free.
+  const Vector6& disturbance_wrench() const;
 
  private:
   struct Impl;
