@@ -79,6 +79,8 @@ def paper_setup_differences(scenario, controllers):
         changed = [key for key, target in PAPER_GAINS[name].items() if key in given and not _same(given[key], target)]
         if "natural_frequency" in given:
             changed.append("natural_frequency")
+        # The MPC options that change what the paper's MPC does (scenario.json has them only when set).
+        changed += [key for key in ("offset_free", "estimator") if given.get(key) not in (None, False, "none")]
         if changed:
             differences.append(f"{controller_label(name)} gains ({', '.join(changed)}) differ from the paper's")
     return differences

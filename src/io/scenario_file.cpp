@@ -12,8 +12,8 @@
 
 #include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/io/robot_file.hpp"
-#include "scenario_trajectory.hpp"
 #include "plant_file.hpp"
+#include "scenario_trajectory.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -27,7 +27,6 @@ constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not
 constexpr long long kMaxMpcVariables = 2000;
 // A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
 constexpr double kMaxPolePeriodProduct = 2.0;
-
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
@@ -219,10 +218,60 @@ control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& fi
   return g;
 }
 
+// The optional offset_free / estimator / kalman keys (docs/interfaces.md "MPC options").
+// offset_free needs d̂, so it implies estimator: kalman unless the file says otherwise (then it is
+// an error).
+void read_mpc_estimator(const YAML::Node& node, const std::string& file, control::MpcSettings& s) {
+  const std::string path = "controllers.mpc";
+  const YAML::Node offset_free = optional(node, "offset_free");
+  if (offset_free.IsDefined())
+    s.offset_free = read_bool(offset_free, child_path(path, "offset_free"), file);
+  const YAML::Node estimator = optional(node, "estimator");
+  if (estimator.IsDefined()) {
+    const std::string field = child_path(path, "estimator");
+    const std::string expected = "none or kalman";
+    if (!estimator.IsScalar()) fail(estimator, field, expected, file);
+    const std::string kind = estimator.Scalar();
+    if (kind == "none")
+      s.estimator = control::MpcEstimator::none;
+    else if (kind == "kalman")
+      s.estimator = control::MpcEstimator::kalman;
+    else
+      fail(estimator, field, expected, file);
+    if (s.offset_free && s.estimator == control::MpcEstimator::none)
+      fail(estimator, field, "none with offset_free: true",
+           "kalman (offset_free needs the observer's disturbance estimate)", file);
+  } else if (s.offset_free) {
+    s.estimator = control::MpcEstimator::kalman;
+  }
+  const YAML::Node kalman = optional(node, "kalman");
+  if (!kalman.IsDefined()) return;
+  const std::string kpath = child_path(path, "kalman");
+  if (s.estimator != control::MpcEstimator::kalman)
+    fail(kalman, kpath, "noise settings without a Kalman filter",
+         "estimator: kalman (or offset_free: true) beside it", file);
+  check_keys(kalman,
+             {"position_noise", "orientation_noise", "velocity_noise", "acceleration_noise",
+              "force_rate", "moment_rate"},
+             kpath, file);
+  control::MpcObserverSettings& o = s.observer;
+  const auto read = [&](std::string_view key, double& value, bool strict, const char* unit) {
+    if (const YAML::Node n = optional(kalman, key); n.IsDefined())
+      value = read_number_at_least(n, child_path(kpath, key), file, 0.0, strict, unit);
+  };
+  read("position_noise", o.position_noise, true, "m, sigma of the measured position");
+  read("orientation_noise", o.orientation_noise, true, "rad, sigma of the measured orientation");
+  read("velocity_noise", o.velocity_noise, false, "m/s and rad/s; 0: the twist is not measured");
+  read("acceleration_noise", o.acceleration_noise, false, "m/s^2 and rad/s^2");
+  read("force_rate", o.force_rate, false, "N/sqrt(s)");
+  read("moment_rate", o.moment_rate, false, "N*m/sqrt(s)");
+}
+
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
   const std::string path = "controllers.mpc";
   check_keys(node,
-             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate"},
+             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate",
+              "offset_free", "estimator", "kalman"},
              path, file);
   control::MpcSettings s;
   const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
@@ -251,6 +300,7 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
                  child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors");
   s.weight_tension = read_positive(node, "weight_tension", path, file, "1/N^2");
   s.max_tension_rate = read_positive(node, "max_tension_rate", path, file, "N/s");
+  read_mpc_estimator(node, file, s);
   return s;
 }
 

@@ -176,12 +176,23 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"k", to_list(s.smc->k)},
                 {"boundary_translation", s.smc->boundary_translation},
                 {"boundary_rotation", s.smc->boundary_rotation}};
-  if (s.mpc)
+  if (s.mpc) {
     c["mpc"] = {{"horizon", s.mpc->horizon},
                 {"weight_pose", to_list(s.mpc->weight_pose)},
                 {"weight_velocity", to_list(s.mpc->weight_velocity)},
                 {"weight_tension", s.mpc->weight_tension},
                 {"max_tension_rate", s.mpc->max_tension_rate}};
+    // The MPC options only when set, so the paper's scenario.json stays as it was.
+    if (s.mpc->offset_free) c["mpc"]["offset_free"] = true;
+    if (s.mpc->estimator == control::MpcEstimator::kalman) {
+      const control::MpcObserverSettings& o = s.mpc->observer;
+      c["mpc"]["estimator"] = "kalman";
+      c["mpc"]["kalman"] = {
+          {"position_noise", o.position_noise}, {"orientation_noise", o.orientation_noise},
+          {"velocity_noise", o.velocity_noise}, {"acceleration_noise", o.acceleration_noise},
+          {"force_rate", o.force_rate},         {"moment_rate", o.moment_rate}};
+    }
+  }
   j["controllers"] = c;
   j["tension_distribution"] = {{"wrench_weights", to_list(s.tension.wrench_weights)}};
   // The one controller list (the Python report reads names and labels from here).

@@ -287,6 +287,74 @@ std::pair<std::string, std::string> refusal(const std::string& path) {
   return {};
 }
 
+// controllers.mpc.offset_free / estimator / kalman (docs/interfaces.md, "MPC options"): absent, the
+// paper's MPC; offset_free alone brings the Kalman filter with its defaults; each bad value is
+// named on its line.
+TEST_F(ScenarioFileTest, MpcEstimatorOptions) {
+  const std::string rate = "    max_tension_rate: 8.0e5";
+  const Scenario paper = load_scenario(write(kBase));
+  ASSERT_TRUE(paper.mpc.has_value());
+  EXPECT_FALSE(paper.mpc->offset_free);
+  EXPECT_EQ(paper.mpc->estimator, control::MpcEstimator::none);
+
+  const Scenario offset_free =
+      load_scenario(write(edited(rate, rate + "\n    offset_free: true"), "a.yaml"));
+  EXPECT_TRUE(offset_free.mpc->offset_free);
+  EXPECT_EQ(offset_free.mpc->estimator, control::MpcEstimator::kalman);
+  EXPECT_EQ(offset_free.mpc->observer.position_noise,
+            control::MpcObserverSettings{}.position_noise);
+
+  const Scenario tuned = load_scenario(write(
+      edited(rate, rate +
+                       "\n    estimator: kalman\n    kalman: {position_noise: 1.0e-4, "
+                       "orientation_noise: 2.0e-4, velocity_noise: 0.01, acceleration_noise: 0.5, "
+                       "force_rate: 10, moment_rate: 20}"),
+      "b.yaml"));
+  EXPECT_FALSE(tuned.mpc->offset_free);
+  EXPECT_EQ(tuned.mpc->estimator, control::MpcEstimator::kalman);
+  const control::MpcObserverSettings& o = tuned.mpc->observer;
+  EXPECT_EQ(o.position_noise, 1.0e-4);
+  EXPECT_EQ(o.orientation_noise, 2.0e-4);
+  EXPECT_EQ(o.velocity_noise, 0.01);
+  EXPECT_EQ(o.acceleration_noise, 0.5);
+  EXPECT_EQ(o.force_rate, 10.0);
+  EXPECT_EQ(o.moment_rate, 20.0);
+
+  struct Bad {
+    std::string from, to, field;
+    int line;
+  };
+  const std::vector<Bad> battery{
+      {rate, rate + "\n    offset_free: maybe", "controllers.mpc.offset_free", 32},
+      {rate, rate + "\n    estimator: ekf", "controllers.mpc.estimator", 32},
+      {rate, rate + "\n    offset_free: true\n    estimator: none", "controllers.mpc.estimator",
+       33},
+      {rate, rate + "\n    kalman: {force_rate: 1}", "controllers.mpc.kalman", 32},
+      {rate, rate + "\n    estimator: kalman\n    kalman: {position_noise: 0}",
+       "controllers.mpc.kalman.position_noise", 33},
+      {rate, rate + "\n    estimator: kalman\n    kalman: {force_rate: -1}",
+       "controllers.mpc.kalman.force_rate", 33},
+      {rate, rate + "\n    estimator: kalman\n    kalman: {gain: 1}", "controllers.mpc.kalman.gain",
+       33},
+  };
+  int k = 0;
+  for (const Bad& m : battery) {
+    SCOPED_TRACE(m.to);
+    const std::string path = write(edited(m.from, m.to), "bad" + std::to_string(k++) + ".yaml");
+    try {
+      load_scenario(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), m.field) << e.what();
+      EXPECT_EQ(e.line(), m.line) << e.what();
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos);
+      EXPECT_NE(what.find("got "), std::string::npos) << what;
+      EXPECT_NE(what.find("expected "), std::string::npos) << what;
+    }
+  }
+}
+
 TEST_F(ScenarioFileTest, ADisturbanceAfterTheRunsEndIsRefused) {
   // hold 0: the run ends with the motion, 1.3 + sqrt(1.25)/0.3 = 5.027 s.
   const std::string no_hold = edited("  hold: 1.0", "  hold: 0");
