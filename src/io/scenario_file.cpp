@@ -250,10 +250,11 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   if (s.estimator != control::MpcEstimator::kalman)
     fail(kalman, kpath, "noise settings without a Kalman filter",
          "estimator: kalman (or offset_free: true) beside it", file);
-  check_keys(kalman,
-             {"position_noise", "orientation_noise", "velocity_noise", "acceleration_noise",
-              "force_rate", "moment_rate"},
-             kpath, file);
+  check_keys(
+      kalman,
+      {"position_noise", "orientation_noise", "velocity_noise", "acceleration_noise", "force_rate",
+       "moment_rate", "initial_velocity_sigma", "initial_force_sigma", "initial_moment_sigma"},
+      kpath, file);
   control::MpcObserverSettings& o = s.observer;
   const auto read = [&](std::string_view key, double& value, bool strict, const char* unit) {
     if (const YAML::Node n = optional(kalman, key); n.IsDefined())
@@ -265,6 +266,9 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   read("acceleration_noise", o.acceleration_noise, false, "m/s^2 and rad/s^2");
   read("force_rate", o.force_rate, false, "N/sqrt(s)");
   read("moment_rate", o.moment_rate, false, "N*m/sqrt(s)");
+  read("initial_velocity_sigma", o.initial_velocity_sigma, true, "m/s and rad/s");
+  read("initial_force_sigma", o.initial_force_sigma, true, "N");
+  read("initial_moment_sigma", o.initial_moment_sigma, true, "N*m");
 }
 
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {

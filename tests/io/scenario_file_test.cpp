@@ -308,7 +308,8 @@ TEST_F(ScenarioFileTest, MpcEstimatorOptions) {
       edited(rate, rate +
                        "\n    estimator: kalman\n    kalman: {position_noise: 1.0e-4, "
                        "orientation_noise: 2.0e-4, velocity_noise: 0.01, acceleration_noise: 0.5, "
-                       "force_rate: 10, moment_rate: 20}"),
+                       "force_rate: 10, moment_rate: 20, initial_velocity_sigma: 0.002, "
+                       "initial_force_sigma: 50, initial_moment_sigma: 40}"),
       "b.yaml"));
   EXPECT_FALSE(tuned.mpc->offset_free);
   EXPECT_EQ(tuned.mpc->estimator, control::MpcEstimator::kalman);
@@ -319,6 +320,9 @@ TEST_F(ScenarioFileTest, MpcEstimatorOptions) {
   EXPECT_EQ(o.acceleration_noise, 0.5);
   EXPECT_EQ(o.force_rate, 10.0);
   EXPECT_EQ(o.moment_rate, 20.0);
+  EXPECT_EQ(o.initial_velocity_sigma, 0.002);
+  EXPECT_EQ(o.initial_force_sigma, 50.0);
+  EXPECT_EQ(o.initial_moment_sigma, 40.0);
 
   struct Bad {
     std::string from, to, field;

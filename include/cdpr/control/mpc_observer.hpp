@@ -46,9 +46,9 @@ struct MpcObserverSettings {
   double moment_rate = 2.0e3;
   //! σ of the initial estimate (reset()): velocity (m/s, rad/s) and disturbance (N, N·m); the
   //! initial pose is the measured one, with the measurement's σ.
-  double initial_velocity_sigma = 1.0e-2;
-  double initial_force_sigma = 1.0e3;
-  double initial_moment_sigma = 1.0e3;
+  double initial_velocity_sigma = 1.0e-3;
+  double initial_force_sigma = 1.0e2;
+  double initial_moment_sigma = 1.0e2;
 
   //! Throws cdpr::ArgumentError naming the field: position/orientation noise must be finite and
   //! > 0, the others finite and ≥ 0 (initial σ > 0).
