@@ -187,10 +187,15 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
     if (s.mpc->estimator == control::MpcEstimator::kalman) {
       const control::MpcObserverSettings& o = s.mpc->observer;
       c["mpc"]["estimator"] = "kalman";
-      c["mpc"]["kalman"] = {
-          {"position_noise", o.position_noise}, {"orientation_noise", o.orientation_noise},
-          {"velocity_noise", o.velocity_noise}, {"acceleration_noise", o.acceleration_noise},
-          {"force_rate", o.force_rate},         {"moment_rate", o.moment_rate}};
+      c["mpc"]["kalman"] = {{"position_noise", o.position_noise},
+                            {"orientation_noise", o.orientation_noise},
+                            {"velocity_noise", o.velocity_noise},
+                            {"acceleration_noise", o.acceleration_noise},
+                            {"force_rate", o.force_rate},
+                            {"moment_rate", o.moment_rate},
+                            {"initial_velocity_sigma", o.initial_velocity_sigma},
+                            {"initial_force_sigma", o.initial_force_sigma},
+                            {"initial_moment_sigma", o.initial_moment_sigma}};
     }
   }
   j["controllers"] = c;
