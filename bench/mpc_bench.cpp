@@ -9,6 +9,11 @@
 // (55, 55, 550 N for 0.1 s, scenarios/paper_disturbance.yaml) and the committed one where the
 // tension and rate limits bind (8 kN along +x for 0.2 s, scenarios/paper_disturbance_strong.yaml).
 //
+// Noisy (BM_MpcStepNoisy, scenarios/paper_noisy.yaml): the paper scenario measured with 100 µm /
+// 100 µrad white pose noise and filtered-difference velocities (seed 1), recorded with and replayed
+// through the paper's MPC (/0) or the MPC with its Kalman filter (/1, the scenario's settings).
+// BM_MpcObserverUpdate: one tick of the filter alone (discretise, predict, Riccati step, correct).
+//
 // Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
 // QP solve alone on recorded QPs, and scaling with N ∈ {10, 20, 30, 50} and m ∈ {6, 8, 12}.
 #include <benchmark/benchmark.h>
@@ -22,6 +27,10 @@
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
+#include "cdpr/sim/actuator.hpp"
+#include "cdpr/sim/random_source.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
+#include "cdpr/sim/sensor.hpp"
 #include "cdpr/sim/simulation.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -205,11 +214,85 @@ void BM_MpcStepStrongGust(benchmark::State& st) {
 void BM_MpcStepPaperDenseSolver(benchmark::State& st) {
   replay_benchmark(st, 0, control::MpcQpSolver::dense);
 }
+//! scenarios/paper_noisy.yaml's MPC: the paper's, or with the Kalman filter tuned to the sensor.
+control::MpcSettings noisy_settings(bool estimator) {
+  control::MpcSettings s;
+  if (!estimator) return s;
+  s.estimator = control::MpcEstimator::kalman;
+  s.observer.position_noise = 1e-4;
+  s.observer.orientation_noise = 1e-4;
+  s.observer.force_rate = 200.0;
+  s.observer.moment_rate = 200.0;
+  return s;
+}
+
+//! The paper scenario with the noisy sensor of scenarios/paper_noisy.yaml, recorded with
+//! `settings`.
+const Recording& noisy_recording(bool estimator) {
+  static Recording cached[2];
+  Recording& rec = cached[estimator ? 1 : 0];
+  if (!rec.times.empty()) return rec;
+  rec.robot = test::standin_robot();
+  control::MpcController mpc(rec.robot, noisy_settings(estimator), kPeriod);
+  Recorder recorder(mpc);
+  sim::SimulationConfig config;
+  config.control_period = kPeriod;
+  config.substeps = 10;
+  config.disturbances.push_back({kGustStart, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  sim::RigidPlant plant(*rec.robot);
+  sim::IdealActuator actuator;
+  sim::SensingSettings sensing;
+  sensing.position_noise = 1e-4;
+  sensing.orientation_noise = 1e-4;
+  sim::NoisySensor sensor(sensing, kPeriod, sim::stage_generator(1, sim::RandomStage::sensing));
+  sim::Loop loop{&plant, &actuator, &sensor, 0};
+  sim::simulate(loop, rec.ref, recorder, config);
+  rec.times = std::move(recorder.times);
+  rec.states = std::move(recorder.states);
+  rec.initial = recorder.initial;
+  return rec;
+}
+
+void BM_MpcStepNoisy(benchmark::State& st) {
+  const bool estimator = st.range(0) != 0;
+  const Recording& rec = noisy_recording(estimator);
+  Replay last;
+  for (auto _ : st) {
+    last = replay(rec, noisy_settings(estimator));
+    benchmark::DoNotOptimize(last.all_us.data());
+  }
+  report(st, last.all_us, "all_");
+  report(st, last.all_cpu_us, "all_cpu_");
+  st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
+  st.counters["iter_max"] = last.iterations_max;
+  st.counters["unsolved"] = last.unsolved;
+}
+BENCHMARK(BM_MpcStepNoisy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_MpcObserverUpdate(benchmark::State& st) {
+  const Recording& rec = noisy_recording(true);
+  control::MpcObserver observer(*rec.robot, noisy_settings(true).observer, kPeriod);
+  observer.reset(rec.initial);
+  const VectorX tau = VectorX::Constant(rec.robot->num_cables(), 2000.0);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    // The recorded measurements in turn; restart (from the first one) at the end.
+    if (++k == rec.states.size()) {
+      k = 1;
+      observer.reset(rec.initial);
+    }
+    observer.update(rec.states[k], tau);
+    benchmark::DoNotOptimize(observer.state().data());
+  }
+}
+BENCHMARK(BM_MpcObserverUpdate)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_MpcStepPaper)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepStrongGust)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MpcStepPaperDenseSolver)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are measured on).
+// The 400 consecutive steps 1.9–2.3 s around the paper's gust (the window the real-time targets are
+// measured on).
 void BM_MpcStep400AroundGust(benchmark::State& st) {
   const Recording& rec = recording(static_cast<int>(st.range(0)));
   Replay last;

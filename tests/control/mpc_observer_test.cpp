@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -242,6 +243,61 @@ TEST(MpcObserver, InTheClosedLoopTheEstimateIsThePushPlusTheExtraWeight) {
   const MpcState error = recorder.estimated.back() - recorder.truth.back();
   EXPECT_LT(error.head<6>().cwiseAbs().maxCoeff(), 1e-7);
   EXPECT_LT(error.tail<6>().cwiseAbs().maxCoeff(), 1e-5);
+}
+
+// The nonlinear closed loop with a noisy sensor (100 µm, 100 µrad white pose noise; velocities by
+// the sensor's filtered difference), the MPC on the filter's estimate: the estimate is closer to
+// the true state than the measurement, for the pose and far more for the twist.
+TEST(MpcObserver, WithANoisySensorTheEstimateIsCloserToTheTruthThanTheMeasurement) {
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = test::static_paper_reference(1.0);
+  sim::SimulationConfig config;
+  config.control_period = kPeriod;
+  MpcSettings settings;
+  settings.estimator = MpcEstimator::kalman;
+  settings.observer.position_noise = 1e-4;
+  settings.observer.orientation_noise = 1e-4;
+  settings.observer.force_rate = 200.0;
+  settings.observer.moment_rate = 200.0;
+  MpcController mpc(model, settings, kPeriod);
+  sim::RigidPlant plant(*model);
+  sim::IdealActuator actuator;
+  sim::SensingSettings sensing;
+  sensing.position_noise = 1e-4;
+  sensing.orientation_noise = 1e-4;
+  sim::NoisySensor sensor(sensing, kPeriod, std::mt19937_64(11));
+  sim::Loop loop{&plant, &actuator, &sensor, 0};
+  EstimateRecorder recorder;
+  sim::TickObserver* observers[] = {&recorder};
+  const sim::SimulationResult run = sim::simulate(loop, reference, mpc, config, observers);
+  ASSERT_EQ(run.status, sim::SimulationStatus::completed) << run.message;
+  // RMS over the run after the first 0.2 s (the filters' start), per block of 3 coordinates.
+  const auto rms = [&](const std::vector<MpcState>& of, int block) {
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t k = 0; k < of.size(); ++k) {
+      if (recorder.time[k] < 0.2) continue;
+      Vector3 e = of[k].segment<3>(3 * block) - recorder.truth[k].segment<3>(3 * block);
+      if (block == 1)
+        for (int a = 0; a < 3; ++a) e(a) = wrap_angle(e(a));
+      sum += e.squaredNorm();
+      ++count;
+    }
+    return std::sqrt(sum / count);
+  };
+  const char* blocks[] = {"position (m)", "angles (rad)", "linear velocity (m/s)",
+                          "angular velocity (rad/s)"};
+  double ratio[4];
+  for (int b = 0; b < 4; ++b) {
+    const double measured = rms(recorder.measured, b), estimated = rms(recorder.estimated, b);
+    ratio[b] = estimated / measured;
+    std::printf("  %-26s RMS error: measured %.3g, estimated %.3g (x%.3g)\n", blocks[b], measured,
+                estimated, ratio[b]);
+  }
+  EXPECT_LT(ratio[0], 0.4);
+  EXPECT_LT(ratio[1], 0.5);
+  EXPECT_LT(ratio[2], 0.1);
+  EXPECT_LT(ratio[3], 0.15);
 }
 
 }  // namespace
