@@ -537,6 +537,18 @@ class UserFacingReportTest(StudyTestBase):
         # The measured numbers are still described.
         self.assertIn("max_translation_error", rows[1][0])
 
+    def test_claims_are_not_graded_for_an_offset_free_mpc(self):
+        controllers = {
+            "pid_plus": {"kp": 71400.0, "ki": 71400.0, "kd": 71400.0},
+            "smc": {"ce": 2.0e-3, "cd": 36.0, "q": 40.0, "k": 0.2},
+            "mpc": {"horizon": 20, "weight_pose": 6.0e9, "max_tension_rate": RATE_CAP, "offset_free": True,
+                    "estimator": "kalman"},
+        }
+        write_study(self.root, holds_case(), scenario_overrides={"controllers": controllers})
+        report = self.run_ok(self.root)
+        self.assertEqual({verdict for _, verdict in claim_rows(report).values()}, {"not graded"})
+        self.assertIn("MPC gains (offset_free, estimator) differ from the paper's", report)
+
     def test_saturated_run_is_flagged_beside_the_controller(self):
         write_study(self.root, holds_case())
         samples = int(round(DURATION / PERIOD)) + 1
