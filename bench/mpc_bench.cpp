@@ -257,15 +257,26 @@ void BM_MpcStepNoisy(benchmark::State& st) {
   const bool estimator = st.range(0) != 0;
   const Recording& rec = noisy_recording(estimator);
   Replay last;
+  // Per step, the least of its times over the replays: preemption of a shared machine hits one
+  // replay of a step, not all three, so the largest of these minima is the worst step's own cost.
+  std::vector<double> least;
   for (auto _ : st) {
     last = replay(rec, noisy_settings(estimator));
     benchmark::DoNotOptimize(last.all_us.data());
+    if (least.empty()) least = last.all_us;
+    for (std::size_t k = 0; k < least.size(); ++k) least[k] = std::min(least[k], last.all_us[k]);
   }
   report(st, last.all_us, "all_");
+  report(st, least, "least_");
   report(st, last.all_cpu_us, "all_cpu_");
   st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
   st.counters["iter_max"] = last.iterations_max;
   st.counters["unsolved"] = last.unsolved;
+  const double steps = static_cast<double>(last.all_us.size());
+  st.counters["refactor_per_step"] = static_cast<double>(last.factor.refactorizations) / steps;
+  st.counters["pcg_per_step"] = static_cast<double>(last.factor.pcg_iterations) / steps;
+  st.counters["updates_per_step"] =
+      static_cast<double>(last.factor.appends + last.factor.removals) / steps;
 }
 BENCHMARK(BM_MpcStepNoisy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
