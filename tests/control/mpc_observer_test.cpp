@@ -209,7 +209,9 @@ std::shared_ptr<const model::RobotModel> heavier_standin(double mass_scale) {
 TEST(MpcObserver, InTheClosedLoopTheEstimateIsThePushPlusTheExtraWeight) {
   const auto model = test::standin_robot();
   const auto truth_robot = heavier_standin(1.05);
-  const trajectory::LineTrajectory reference = test::static_paper_reference(2.0);
+  // Under the sanitizers 1.2 s (the push has acted for 0.7 s; d̂ settles within about 0.3 s).
+  const trajectory::LineTrajectory reference =
+      test::static_paper_reference(test::loop_seconds(2.0, 1.2));
   sim::SimulationConfig config;
   config.control_period = kPeriod;
   sim::Disturbance push;
