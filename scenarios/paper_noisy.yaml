@@ -1,10 +1,11 @@
-# The paper scenario (paper_disturbance.yaml) with its pose measured by a noisy sensor: 0.1 mm and
-# 0.1 mrad white noise (sigma per coordinate), velocities estimated from the noisy poses (50 Hz
-# filtered difference, docs/plant.md). The rest is paper_disturbance.yaml, whose assumptions are:
-# Assumptions where the paper is silent: control period 1 ms (it gives none), the impulsive
-# wrench lasts 0.1 s, and the CoM offset is 0.5 m (in the robot file): the printed [0 5 0] m needs
-# about 49 kN·m of holding moment, which leaves the stand-in only about 270 N of static tension
-# margin on this path (13.7 kN of 14 kN) and no feasible pose over most of its workspace.
+# The paper's disturbance study (paper_disturbance.yaml) measured by a noisy pose sensor: 100 um and
+# 100 urad of white noise per coordinate (plant.sensing), velocities by the sensor's filtered
+# difference (50 Hz), seed 1. With the measurement as it is, the paper's MPC (pose weight 6e9)
+# turns the noise into tension moves: 28 mm error, 41 QP iterations per step on average
+# (estimator: none below). Its Kalman filter (docs/mpc.md) is told the sensor's sigma and a
+# slowly varying disturbance (force_rate, moment_rate: 200 N/sqrt(s), N*m/sqrt(s)); the QP then
+# starts from the estimate: about 0.1 mm error and 0.5 iterations per step (docs/performance.md,
+# "With measurement noise").
 robot: ../robots/hephaestus_standin.yaml
 control_period: 0.001
 trajectory:
@@ -19,8 +20,8 @@ disturbances:
 controllers:
   pid_plus: {kp: 71400.0, ki: 71400.0, kd: 71400.0}
   smc: {ce: 2.0e-3, cd: 36.0, q: 40.0, k: 0.2, boundary_translation: 6.0e-4, boundary_rotation: 0.5}
-  mpc: {horizon: 20, weight_pose: 6.0e9, weight_velocity: 1.0e-2, weight_tension: 2.0e-5, max_tension_rate: 8.0e5}
+  mpc: {horizon: 20, weight_pose: 6.0e9, weight_velocity: 1.0e-2, weight_tension: 2.0e-5,
+        max_tension_rate: 8.0e5, estimator: kalman,
+        kalman: {position_noise: 1.0e-4, orientation_noise: 1.0e-4, force_rate: 200.0, moment_rate: 200.0}}
 tension_distribution: {wrench_weights: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]}
-plant:
-  sensing: {position_noise: 1.0e-4, orientation_noise: 1.0e-4}
-  seed: 1
+plant: {sensing: {position_noise: 1.0e-4, orientation_noise: 1.0e-4}, seed: 1}

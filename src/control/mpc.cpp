@@ -83,6 +83,10 @@ void validate(const MpcSettings& s, double control_period) {
     fail("tension_reference must be zero or static_pose");
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     fail("control period must be finite and > 0 s, got " + format_number(control_period));
+  // d̂ comes from the observer: offset-free needs one.
+  if (s.offset_free && s.estimator == MpcEstimator::none)
+    fail("offset_free needs an estimator (estimator = kalman)");
+  if (s.estimator == MpcEstimator::kalman) s.observer.validate();
 }
 
 double microseconds(std::chrono::steady_clock::time_point a,
@@ -138,6 +142,7 @@ struct MpcController::Impl {
     guess.bounds.setZero(n);
     guess.rows.setZero(n);
     result.x.setZero(n);
+    if (settings.estimator == MpcEstimator::kalman) observer.emplace(*model, settings.observer, dt);
   }
 
   void set_previous(const VectorX& tau) { previous = tau; }
@@ -149,6 +154,7 @@ struct MpcController::Impl {
     problem.uA.head(m) = previous.array() + rate_step;
     discretizer.discretize(state, discrete);
     timing.stages_computed = stage_cache ? stage_cache->prepare(t, reference) : 0;
+    timing.reference_solves = 0;
     const MpcState y0 = mpc_state(state);
     if (varying_prediction) {
       // Stage 0 at the measured state, stage k >= 1 at the reference (reference_state()).
@@ -189,18 +195,32 @@ struct MpcController::Impl {
     if (settings.tension_reference == MpcTensionReference::static_pose) {
       // τ_k acts towards the pose of t + (k+1)·Δt (stage k+1): there it holds the platform
       // against gravity and the assumed wrench d, W·τ_ref = −g − d.
-      for (int k = 0; k < horizon; ++k) {
-        const detail::MpcStage& stage = stage_cache->stage(k + 1);
-        auto tau_ref = reference_tensions.segment(k * m, m);
-        tau_ref = stage.static_tension;
-        tau_ref.noalias() -= stage.pseudo_inverse_t.transpose() * disturbance_wrench;
-      }
+      // With d ≠ 0 (offset-free) the limits-aware distribution of −(g + d), not W⁺·(−d) on top
+      // of the static tensions: at the goal pose that would put two cables below τmin, a target
+      // the QP cannot reach, and leave ≈ 36 µm of offset (docs/mpc.md).
+      const double tolerance = 1e-3 * std::max(model->mass() * model->gravity(), 1.0);  // N
+      for (int k = 0; k < horizon; ++k)
+        timing.reference_solves += stage_cache->reference_tension(
+            k + 1, disturbance_wrench, tolerance, reference_tensions.segment(k * m, m));
       cost_constant +=
           detail::add_tension_reference(settings.weight_tension, reference_tensions, problem.g);
     }
     if (settings.weight_tension_rate > 0.0)
       cost_constant += detail::add_tension_rate(settings.weight_tension_rate, horizon, previous,
                                                 problem.H, problem.g);
+  }
+
+  //! The state the QP starts from: the measurement, or the observer's estimate after one tick
+  //! (predicted with the tension applied over the last period, corrected with the measurement).
+  const PlatformState& qp_state(double t, const PlatformState& measured) {
+    if (!observer) return measured;
+    // reset() estimated the state of its own instant: a step at that instant brings nothing new.
+    if (std::abs(t - observer_time) > 0.5 * dt) {
+      observer->update(measured, previous);
+      observer_time = t;
+    }
+    if (settings.offset_free) disturbance_wrench = observer->disturbance();
+    return observer->estimated_state();
   }
 
   //! Clips τ into the rate window around the previous tension intersected with the limits; when
@@ -264,6 +284,8 @@ struct MpcController::Impl {
   VectorX applied;     //!< tension applied at this step
   MpcTensionSource source = MpcTensionSource::qp_solution;
   MpcStepTiming timing;
+  std::optional<MpcObserver> observer;  //!< estimator = kalman
+  double observer_time = 0.0;           //!< instant of the observer's estimate, s
 };
 
 MpcController::MpcController(std::shared_ptr<const model::RobotModel> model, MpcSettings settings,
@@ -297,10 +319,16 @@ void MpcController::reset(double t0, const PlatformState& state,
   s.result.y_rows.setZero(s.n);
   s.timing = {};
   if (s.stage_cache) s.stage_cache->clear();  // a new reference: nothing cached is known to hold
+  // Offset-free: the estimate starts from no wrench; otherwise a user's known load is kept.
+  if (s.settings.offset_free) s.disturbance_wrench.setZero();
+  if (s.observer) {
+    s.observer->reset(state);
+    s.observer_time = t0;
+  }
   // Warm-up: solve the QP of the initial state once, here in the set-up, so that the first
   // control step is hot-started like every later one (a cold start changes ≈ 22 constraints of
   // the working set; docs/performance.md). Its answer is not applied.
-  s.build(t0, state, reference);
+  s.build(t0, s.qp_state(t0, state), reference);
   if (s.settings.solver == MpcQpSolver::rate_limited) {
     s.rate_solver.solve(s.problem, s.result);
     s.have_guess = s.result.status == qp::Status::solved;
@@ -325,7 +353,7 @@ void MpcController::step(double t, const PlatformState& state,
   Impl& s = *impl_;
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  s.build(t, state, reference);
+  s.build(t, s.qp_state(t, state), reference);
   const auto t_built = clock::now();
   if (s.settings.solver == MpcQpSolver::rate_limited) {
     // Hot start: the last plan shifted by one stage with its working set (the solver keeps both).
@@ -416,5 +444,8 @@ void MpcController::set_disturbance_wrench(const Vector6& wrench) {
 }
 const Vector6& MpcController::disturbance_wrench() const { return impl_->disturbance_wrench; }
 const MpcSettings& MpcController::settings() const { return impl_->settings; }
+const MpcObserver* MpcController::observer() const {
+  return impl_->observer ? &*impl_->observer : nullptr;
+}
 
 }  // namespace cdpr::control

@@ -21,6 +21,8 @@ MpcStageCache::MpcStageCache(const model::RobotModel& model, double time_step, i
     stage.model = discretizer_.make_model();
     stage.static_tension = VectorX::Zero(m);
     stage.pseudo_inverse_t = Matrix6X::Zero(6, m);
+    stage.wrench_matrix = Matrix6X::Zero(6, m);
+    stage.holding_tension = VectorX::Zero(m);
   }
 }
 
@@ -55,6 +57,7 @@ int MpcStageCache::prepare(double t, const trajectory::Trajectory& reference) {
 void MpcStageCache::compute(MpcStage& stage, double time, const trajectory::Trajectory& reference) {
   stage.time = time;
   stage.sample = reference.sample(time);
+  stage.holding_wrench.setConstant(std::numeric_limits<double>::quiet_NaN());
   const Matrix6X* wrench_matrix = nullptr;
   const Vector6* gravity = nullptr;
   if (models_) {
@@ -70,10 +73,31 @@ void MpcStageCache::compute(MpcStage& stage, double time, const trajectory::Traj
     wrench_matrix = &cables_.wrench_matrix;
     gravity = &terms_.gravity_wrench;
   }
+  stage.wrench_matrix = *wrench_matrix;
+  stage.gravity = *gravity;
   distributor_.solve(*wrench_matrix, -*gravity, stage.static_tension);
   // W has full row rank wherever the robot can hold the platform: W·Wᵀ is positive definite.
   const Matrix6 gram = wrench_matrix->lazyProduct(wrench_matrix->transpose());
   stage.pseudo_inverse_t = Eigen::LDLT<Matrix6>(gram).solve(*wrench_matrix);
+}
+
+bool MpcStageCache::reference_tension(int k, const Vector6& d, double tolerance,
+                                      Eigen::Ref<VectorX> out) {
+  MpcStage& stage = ring_[static_cast<std::size_t>((head_ + k - 1) % size())];
+  if (d.isZero(0.0)) {
+    out = stage.static_tension;
+    return false;
+  }
+  // NaN (never solved for this time) fails the comparison: solve.
+  const bool solve = !((d - stage.holding_wrench).cwiseAbs().maxCoeff() <= tolerance);
+  if (solve) {
+    const Vector6 held = -(stage.gravity + d);
+    distributor_.solve(stage.wrench_matrix, held, stage.holding_tension);
+    stage.holding_wrench = d;
+  }
+  out = stage.holding_tension;
+  out.noalias() += stage.pseudo_inverse_t.transpose() * (stage.holding_wrench - d);
+  return solve;
 }
 
 }  // namespace cdpr::control::detail

@@ -30,6 +30,13 @@ struct MpcStage {
   VectorX static_tension;
   //! (W⁺)ᵀ = (W·Wᵀ)⁻¹·W at the sample's pose (6×m), so that W⁺·f = pseudo_inverse_tᵀ·f.
   Matrix6X pseudo_inverse_t;
+  //! W and g at the sample's pose (only when the cache computes tensions).
+  Matrix6X wrench_matrix;
+  Vector6 gravity = Vector6::Zero();
+  //! The static tensions that hold −(g + holding_wrench) within the limits (see
+  //! MpcStageCache::reference_tension); holding_wrench NaN: not computed for this time yet.
+  Vector6 holding_wrench = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
+  VectorX holding_tension;
 };
 
 class MpcStageCache {
@@ -47,6 +54,15 @@ class MpcStageCache {
     return ring_[static_cast<std::size_t>((head_ + k - 1) % size())];
   }
   void clear();
+
+  //! τ_ref of stage k (1 … N) when the prediction assumes the external wrench d (N, N·m): the
+  //! tensions within the limits that hold the platform at the stage's pose against g + d,
+  //! W·τ = −(g + d). d = 0 gives static_tension. Otherwise the distribution is re-solved only
+  //! when d has moved by more than `tolerance` (max norm) since this stage last solved it; in
+  //! between, the exact linear correction W⁺·(d_solved − d) keeps W·τ = −(g + d) (a wrench
+  //! estimate moves a little every step, and a solve costs ≈ 2 µs per stage). Returns whether it
+  //! solved. Allocates nothing.
+  bool reference_tension(int k, const Vector6& d, double tolerance, Eigen::Ref<VectorX> out);
 
  private:
   int size() const { return static_cast<int>(ring_.size()); }

@@ -218,12 +218,66 @@ control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& fi
   return g;
 }
 
+// The optional offset_free / estimator / kalman keys (docs/interfaces.md "MPC options").
+// offset_free needs d̂, so it implies estimator: kalman unless the file says otherwise (then it is
+// an error).
+void read_mpc_estimator(const YAML::Node& node, const std::string& file, control::MpcSettings& s) {
+  const std::string path = "controllers.mpc";
+  const YAML::Node offset_free = optional(node, "offset_free");
+  if (offset_free.IsDefined())
+    s.offset_free = read_bool(offset_free, child_path(path, "offset_free"), file);
+  const YAML::Node estimator = optional(node, "estimator");
+  if (estimator.IsDefined()) {
+    const std::string field = child_path(path, "estimator");
+    const std::string expected = "none or kalman";
+    if (!estimator.IsScalar()) fail(estimator, field, expected, file);
+    const std::string kind = estimator.Scalar();
+    if (kind == "none")
+      s.estimator = control::MpcEstimator::none;
+    else if (kind == "kalman")
+      s.estimator = control::MpcEstimator::kalman;
+    else
+      fail(estimator, field, expected, file);
+    if (s.offset_free && s.estimator == control::MpcEstimator::none)
+      fail(estimator, field, "none with offset_free: true",
+           "kalman (offset_free needs the observer's disturbance estimate)", file);
+  } else if (s.offset_free) {
+    s.estimator = control::MpcEstimator::kalman;
+  }
+  const YAML::Node kalman = optional(node, "kalman");
+  if (!kalman.IsDefined()) return;
+  const std::string kpath = child_path(path, "kalman");
+  if (s.estimator != control::MpcEstimator::kalman)
+    fail(kalman, kpath, "noise settings without a Kalman filter",
+         "estimator: kalman (or offset_free: true) beside it", file);
+  check_keys(
+      kalman,
+      {"position_noise", "orientation_noise", "velocity_noise", "acceleration_noise", "force_rate",
+       "moment_rate", "initial_velocity_sigma", "initial_force_sigma", "initial_moment_sigma"},
+      kpath, file);
+  control::MpcObserverSettings& o = s.observer;
+  const auto read = [&](std::string_view key, double& value, bool strict, const char* unit) {
+    if (const YAML::Node n = optional(kalman, key); n.IsDefined())
+      value = read_number_at_least(n, child_path(kpath, key), file, 0.0, strict, unit);
+  };
+  read("position_noise", o.position_noise, true, "m, sigma of the measured position");
+  read("orientation_noise", o.orientation_noise, true, "rad, sigma of the measured orientation");
+  read("velocity_noise", o.velocity_noise, false, "m/s and rad/s; 0: the twist is not measured");
+  read("acceleration_noise", o.acceleration_noise, false, "m/s^2 and rad/s^2");
+  read("force_rate", o.force_rate, false, "N/sqrt(s)");
+  read("moment_rate", o.moment_rate, false, "N*m/sqrt(s)");
+  read("initial_velocity_sigma", o.initial_velocity_sigma, true, "m/s and rad/s");
+  read("initial_force_sigma", o.initial_force_sigma, true, "N");
+  read("initial_moment_sigma", o.initial_moment_sigma, true, "N*m");
+}
+
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
   const std::string path = "controllers.mpc";
-  check_keys(node,
-             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate",
-              "model", "tension_reference", "weight_tension_rate"},
-             path, file);
+  check_keys(
+      node,
+      {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate", "model",
+       "tension_reference", "weight_tension_rate", "offset_free", "estimator", "kalman"},
+      path, file);
   control::MpcSettings s;
   const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
   // One rule, one message, whatever the value. At least 2: with the prediction's discretisation
@@ -278,6 +332,7 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
   if (const YAML::Node rate = optional(node, "weight_tension_rate"); rate.IsDefined())
     s.weight_tension_rate = read_number_at_least(rate, child_path(path, "weight_tension_rate"),
                                                  file, 0.0, false, "1/N^2, on tension changes");
+  read_mpc_estimator(node, file, s);
   return s;
 }
 

@@ -176,7 +176,7 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"k", to_list(s.smc->k)},
                 {"boundary_translation", s.smc->boundary_translation},
                 {"boundary_rotation", s.smc->boundary_rotation}};
-  if (s.mpc)
+  if (s.mpc) {
     c["mpc"] = {{"horizon", s.mpc->horizon},
                 {"weight_pose", to_list(s.mpc->weight_pose)},
                 {"weight_velocity", to_list(s.mpc->weight_velocity)},
@@ -185,6 +185,22 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"model", std::string(control::to_string(s.mpc->prediction_model))},
                 {"tension_reference", std::string(control::to_string(s.mpc->tension_reference))},
                 {"weight_tension_rate", s.mpc->weight_tension_rate}};
+    // The estimator options only when set (they have many fields and no paper counterpart).
+    if (s.mpc->offset_free) c["mpc"]["offset_free"] = true;
+    if (s.mpc->estimator == control::MpcEstimator::kalman) {
+      const control::MpcObserverSettings& o = s.mpc->observer;
+      c["mpc"]["estimator"] = "kalman";
+      c["mpc"]["kalman"] = {{"position_noise", o.position_noise},
+                            {"orientation_noise", o.orientation_noise},
+                            {"velocity_noise", o.velocity_noise},
+                            {"acceleration_noise", o.acceleration_noise},
+                            {"force_rate", o.force_rate},
+                            {"moment_rate", o.moment_rate},
+                            {"initial_velocity_sigma", o.initial_velocity_sigma},
+                            {"initial_force_sigma", o.initial_force_sigma},
+                            {"initial_moment_sigma", o.initial_moment_sigma}};
+    }
+  }
   j["controllers"] = c;
   j["tension_distribution"] = {{"wrench_weights", to_list(s.tension.wrench_weights)}};
   // The one controller list (the Python report reads names and labels from here).

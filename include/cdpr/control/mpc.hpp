@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/control/mpc_observer.hpp"
 #include "cdpr/qp/problem.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 
@@ -27,12 +28,19 @@ enum class MpcPredictionModel {
 //! What the tension penalty K_U is measured from (scenario key `tension_reference`).
 enum class MpcTensionReference {
   zero,         //!< the paper's: K_U·τ, which pulls every tension towards 0 N
-  static_pose,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the static min-norm tensions at the reference
-                //!< pose of t + (k+1)·Δt plus W⁺·(−d) for the prediction's disturbance wrench d
+  static_pose,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the static min-norm tensions (within the
+                //!< limits) that hold the reference pose of t + (k+1)·Δt against g + d, d the
+                //!< prediction's disturbance wrench
 };
 
 std::string_view to_string(MpcPredictionModel model);       //!< "lti", "ltv"
 std::string_view to_string(MpcTensionReference reference);  //!< "zero", "static"
+
+//! What the MPC builds its QP from (docs/mpc.md, "Estimator and offset-free MPC").
+enum class MpcEstimator {
+  none,    //!< the measured state as it is (the paper)
+  kalman,  //!< MpcObserver: a Kalman filter on [y; d] that measures the pose (and the twist)
+};
 
 struct MpcSettings {
   int horizon = 20;  //!< N >= 2 (the pose one step ahead does not depend on τ₀)
@@ -51,6 +59,13 @@ struct MpcSettings {
   //! fewer working-set changes than the textbook shift by 1).
   int warm_start_shift = 0;
   qp::Settings qp;
+  //! The state the QP starts from: the measurement (none) or the observer's estimate (kalman).
+  MpcEstimator estimator = MpcEstimator::none;
+  MpcObserverSettings observer;  //!< used with estimator = kalman
+  //! The observer's disturbance-wrench estimate d̂ enters every stage of the prediction
+  //! (v + Bd·d̂), so a constant push or model error leaves no steady-state error from d. Needs
+  //! estimator = kalman.
+  bool offset_free = false;
 };
 
 //! Where the applied tension of a step came from (docs/mpc.md, "When the QP fails").
@@ -70,6 +85,10 @@ struct MpcStepTiming {
   //! Horizon stages whose reference data (LTV model, static tensions) this step computed; the
   //! others came from the per-stage cache (1 on consecutive steps; 0 for the paper's MPC).
   int stages_computed = 0;
+  //! Tension distributions this step solved for the reference tensions of a nonzero disturbance
+  //! wrench (offset-free with `tension_reference: static`; 0 otherwise): a stage re-solves only
+  //! when the wrench moved by more than 0.1 % of the platform's weight since it last did.
+  int reference_solves = 0;
 };
 
 class MpcController final : public Controller {
@@ -101,7 +120,8 @@ class MpcController final : public Controller {
   //! step on (world frame, N and N·m at the reference point, the sign of sim disturbances:
   //! M·ẍ + C·ẋ = W·τ + g + d): every stage gets + Bd_k·d, and with `tension_reference: static`
   //! the reference tensions hold it too (+ W⁺·(−d)). Zero after construction (the paper's MPC);
-  //! kept by reset(). A known load (feedforward) or an estimate (offset-free MPC) sets it.
+  //! kept by reset(). A known load (feedforward) sets it; with offset_free every step() sets it
+  //! to the observer's estimate (so the value last used is what this returns).
   //! Throws cdpr::ArgumentError for non-finite values.
   void set_disturbance_wrench(const Vector6& wrench);
   const Vector6& disturbance_wrench() const;
@@ -123,6 +143,9 @@ class MpcController final : public Controller {
   //! cost() of the last QP answer (meaningful when it solved).
   double last_cost() const;
   const MpcSettings& settings() const;
+  //! The state estimator (estimator = kalman), or null; its estimate is what the last QP
+  //! started from.
+  const MpcObserver* observer() const;
 
  private:
   struct Impl;
