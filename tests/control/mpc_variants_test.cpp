@@ -116,8 +116,8 @@ VectorX reference_stack(const trajectory::Trajectory& ref, double t, int horizon
   return w;
 }
 
-//! τ_ref,k (N·m stacked): the static min-norm tensions at the reference pose of t + (k+1)·Δt plus
-//! W⁺·(−d), W⁺ the Moore–Penrose pseudo-inverse (a complete orthogonal decomposition here).
+//! τ_ref,k (N·m stacked): the static min-norm tensions within the limits that hold the reference
+//! pose of t + (k+1)·Δt against g + d (one distribution solve per stage, from scratch).
 VectorX reference_tensions(const model::RobotModel& robot, const trajectory::Trajectory& ref,
                            double t, int horizon, const Vector6& d) {
   const int m = robot.num_cables();
@@ -129,12 +129,10 @@ VectorX reference_tensions(const model::RobotModel& robot, const trajectory::Tra
     const model::CableState cables = model::cable_state(robot, pose);
     model::DynamicsTerms terms;
     model::compute_mass_and_gravity(robot, pose, terms);
-    const tension::TensionResult r =
-        distributor.solve(cables.wrench_matrix, -terms.gravity_wrench, tau);
+    const Vector6 held = -terms.gravity_wrench - d;
+    const tension::TensionResult r = distributor.solve(cables.wrench_matrix, held, tau);
     EXPECT_EQ(r.kind, tension::TensionCase::exact);
-    const MatrixX pinv =
-        MatrixX(cables.wrench_matrix).completeOrthogonalDecomposition().pseudoInverse();
-    out.segment(k * m, m) = tau - pinv * d;
+    out.segment(k * m, m) = tau;
     // What makes it the right reference: it holds the platform there against g and d.
     EXPECT_TRUE(matrices_near(cables.wrench_matrix * out.segment(k * m, m),
                               -terms.gravity_wrench - d, 1e-8, true));

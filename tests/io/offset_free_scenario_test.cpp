@@ -1,12 +1,14 @@
 // scenarios/paper_offset_free.yaml: the paper's study on a 5 % heavier platform under a constant
 // push, with the offset-free MPC. Its disturbance estimate must end at the wrench the model misses
 // (the push plus the extra weight, computed here from the scenario's numbers), and the push and
-// weight must leave no trace in its steady error: what remains is the steady error the paper's
-// MPC has on the ideal robot (its tension penalty K_U·τ², which a static tension reference
-// removes), while the paper's MPC on the same robot is moved by them.
+// weight must leave no trace in its steady error. With the static tension reference (the
+// scenario's) nothing is left: ≤ 10 µm and ≤ 1/10 of the paper's MPC on the same robot. With the
+// paper's tension penalty on τ what remains is exactly the steady error the paper's MPC has on
+// the ideal robot (K_U·τ²), while the paper's MPC on the same robot is moved by them.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "cdpr/control/mpc.hpp"
@@ -40,7 +42,7 @@ SteadyError steady(const RunOutput& run) {
   return {run.result.record.error_translation.back(), run.result.record.error_rotation.back()};
 }
 
-TEST(OffsetFreeScenario, TheEstimateIsThePushPlusTheExtraWeightAndLeavesTheIdealOffset) {
+TEST(OffsetFreeScenario, TheEstimateIsThePushPlusTheExtraWeightAndLeavesNoSteadyError) {
   Scenario scenario = load_scenario(scenario_path("paper_offset_free"));
   ASSERT_TRUE(scenario.mpc && scenario.mpc->offset_free);
   ASSERT_TRUE(scenario.plant && scenario.plant->perturb);
@@ -70,14 +72,26 @@ TEST(OffsetFreeScenario, TheEstimateIsThePushPlusTheExtraWeightAndLeavesTheIdeal
   Scenario paper_mpc = scenario;
   paper_mpc.mpc->offset_free = false;
   paper_mpc.mpc->estimator = control::MpcEstimator::none;
+  paper_mpc.mpc->tension_reference = control::MpcTensionReference::zero;
   const SteadyError moved = steady(run_scenario(paper_mpc, "mpc"));
+  const SteadyError kept = steady(offset_free);
+  EXPECT_LE(kept.translation, 10e-6);
+  EXPECT_LE(kept.translation, 0.1 * moved.translation);
+  EXPECT_LE(kept.rotation, 0.1 * moved.rotation);
+
+  Scenario penalty_on_tau = scenario;
+  penalty_on_tau.mpc->tension_reference = control::MpcTensionReference::zero;
   const SteadyError ideal =
       steady(run_scenario(load_scenario(scenario_path("paper_disturbance")), "mpc"));
-  const SteadyError kept = steady(offset_free);
-  // Measured: ideal 63.7 µm / 42.8 µrad; offset-free 68.3 / 45.9 (the K_U offset grows with the
-  // 7 % larger wrench the cables hold); the paper's MPC 43.2 / 31.8.
-  EXPECT_NEAR(kept.translation, ideal.translation, 0.12 * ideal.translation);
-  EXPECT_NEAR(kept.rotation, ideal.rotation, 0.12 * ideal.rotation);
+  const SteadyError offset_only = steady(run_scenario(penalty_on_tau, "mpc"));
+  // Measured: ideal 63.7 µm / 42.8 µrad; offset-free with the penalty on τ 68.3 / 45.9 (the K_U
+  // offset grows with the 7 % larger wrench the cables hold); the paper's MPC 43.2 / 31.8.
+  std::printf(
+      "steady e_trans: paper's MPC %.3g m, offset-free %.3g m (penalty on tau: %.3g m, "
+      "ideal robot %.3g m)\n",
+      moved.translation, kept.translation, offset_only.translation, ideal.translation);
+  EXPECT_NEAR(offset_only.translation, ideal.translation, 0.12 * ideal.translation);
+  EXPECT_NEAR(offset_only.rotation, ideal.rotation, 0.12 * ideal.rotation);
   EXPECT_GT(std::abs(moved.translation - ideal.translation), 0.2 * ideal.translation);
   EXPECT_GT(std::abs(moved.rotation - ideal.rotation), 0.2 * ideal.rotation);
 }
