@@ -309,6 +309,54 @@ BENCHMARK(BM_QpAloneOnRecordedGust)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
+// The strong gust's recovery (1.9-2.6 s) QP by QP, hot-started in sequence as in the loop: each
+// QP's least time over the repetitions, so the slowest one (81 working-set changes at
+// t = 2.459 s) is measured without the machine's pre-emptions.
+void BM_QpAloneStrongRecovery(benchmark::State& st) {
+  const Recording& rec = recording(kStrong);
+  control::MpcSettings settings;
+  control::MpcController mpc(rec.robot, settings, kPeriod);
+  std::vector<qp::Problem> problems;
+  std::vector<double> times;
+  VectorX tau(8);
+  control::ControlDiagnostics d;
+  mpc.reset(0.0, rec.initial, rec.ref);
+  for (std::size_t k = 0; k < rec.times.size() && rec.times[k] < 2.6; ++k) {
+    mpc.step(rec.times[k], rec.states[k], rec.ref, tau, d);
+    if (rec.times[k] >= 1.9) problems.push_back(mpc.last_problem()), times.push_back(rec.times[k]);
+  }
+  std::vector<double> least(problems.size(), 1e30);
+  std::vector<int> iterations(problems.size(), 0);
+  double kkt_max = 0;
+  int unsolved = 0;
+  for (auto _ : st) {
+    qp::RateLimitedSolver solver(20, 8);
+    qp::Result r;
+    solver.solve(problems.front(), r);
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      const auto start = clock_type::now();
+      solver.solve_shifted(problems[k], r, settings.warm_start_shift);
+      const double us =
+          std::chrono::duration<double, std::micro>(clock_type::now() - start).count();
+      least[k] = std::min(least[k], us);
+      iterations[k] = r.iterations;
+      kkt_max = std::max(kkt_max, r.kkt.max_relative());
+      if (r.status != qp::Status::solved) ++unsolved;
+    }
+  }
+  const auto worst = std::max_element(least.begin(), least.end()) - least.begin();
+  const auto most = std::max_element(iterations.begin(), iterations.end()) - iterations.begin();
+  st.counters["least_max_us"] = least[static_cast<std::size_t>(worst)];
+  st.counters["least_max_at_s"] = times[static_cast<std::size_t>(worst)];
+  st.counters["least_max_iter"] = iterations[static_cast<std::size_t>(worst)];
+  st.counters["iter_max"] = iterations[static_cast<std::size_t>(most)];
+  st.counters["iter_max_at_s"] = times[static_cast<std::size_t>(most)];
+  st.counters["least_median_us"] = statistics(least).median;
+  st.counters["kkt_max"] = kkt_max;
+  st.counters["unsolved"] = unsolved;
+}
+BENCHMARK(BM_QpAloneStrongRecovery)->Unit(benchmark::kMillisecond)->Iterations(20);
+
 // Condensing: model, prediction, H and g at one state (what MpcController::step builds).
 void BM_MpcBuild(benchmark::State& st) {
   const int N = static_cast<int>(st.range(0));
