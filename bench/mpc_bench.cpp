@@ -355,7 +355,7 @@ void BM_QpAloneStrongRecovery(benchmark::State& st) {
   st.counters["kkt_max"] = kkt_max;
   st.counters["unsolved"] = unsolved;
 }
-BENCHMARK(BM_QpAloneStrongRecovery)->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_QpAloneStrongRecovery)->Unit(benchmark::kMillisecond)->Iterations(50);
 
 // Condensing: model, prediction, H and g at one state (what MpcController::step builds).
 void BM_MpcBuild(benchmark::State& st) {

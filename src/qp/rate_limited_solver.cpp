@@ -43,8 +43,7 @@ struct RateLimitedSolver::Impl {
     const int n = shape.size;
     limits.resize(n);
     multipliers.resize(n);
-    for (VectorX* v :
-         {&x, &gradient, &step, &reach_lower, &reach_upper, &reduced_rhs, &guess_x, &last_x})
+    for (VectorX* v : {&x, &gradient, &step, &reach_lower, &reach_upper, &guess_x, &last_x})
       v->setZero(n);
     moving.setZero(n);
     for (ActiveSet* set : {&guess_set, &last_set, &active_set}) {
@@ -71,7 +70,6 @@ struct RateLimitedSolver::Impl {
   VectorX step;             //!< p = S·Δz, the step of every variable (0 but at `moving`)
   Eigen::VectorXi moving;   //!< the variables of the free segments (num_moving of them)
   int num_moving = 0;
-  VectorX reduced_rhs;               //!< −Sᵀ G in factor order
   VectorX reach_lower, reach_upper;  //!< make_feasible's intervals
   int iterations = 0;                //!< working-set changes of the running solve
 
@@ -173,15 +171,17 @@ struct RateLimitedSolver::Impl {
     iterations = 0;
     working_set.rebuild(limits, x);
     compute_gradient();
-    bool fresh = new_hessian;
+    bool fresh = new_hessian, first_sync = true;
     for (;;) {
-      if (!factor.sync(working_set, problem->H, fresh)) return Status::numerical_failure;
+      if (!factor.sync(working_set, problem->H, fresh, gradient)) return Status::numerical_failure;
+      // The factor carries the reduced gradient Sᵀ(Hx + g) from here on (see reduced_factor.hpp).
+      if (first_sync) factor.load_rhs(gradient);
       working_set.clear_changed_chains();
       fresh = false;
+      first_sync = false;
       if (working_set.num_free() > 0) {
-        // Reduced gradient Sᵀ(Hx + g) in factor order, then the step Δz = −R⁻¹·Sᵀ(Hx + g).
-        for (int u = 0; u < factor.size(); ++u) reduced_rhs(u) = -factor.gather(gradient.data(), u);
-        if (!factor.solve(reduced_rhs, iterations >= kRefactorAfterChanges, dual_scale))
+        // The step Δz = −R⁻¹·Sᵀ(Hx + g).
+        if (!factor.solve(iterations >= kRefactorAfterChanges, dual_scale))
           return Status::numerical_failure;
         expand_step(factor.solution());
         int block = -1, block_side = 0;
@@ -189,6 +189,7 @@ struct RateLimitedSolver::Impl {
         if (alpha > 0.0) {  // a degenerate step (a constraint blocks at once) moves nothing
           for (int k = 0; k < num_moving; ++k) x(moving(k)) += alpha * step(moving(k));
           update_gradient(alpha);
+          factor.scale_rhs(1.0 - alpha);
         }
         if (block >= 0) {
           if (!change_working_set(block, block_side)) {

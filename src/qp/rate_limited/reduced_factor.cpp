@@ -21,8 +21,8 @@ ReducedFactor::ReducedFactor(const Shape& shape) : shape_(shape) {
   const int n = shape.size;
   for (Eigen::VectorXi* v : {&chain_, &first_stage_, &last_stage_, &first_index_}) v->setZero(n);
   position_by_first_index_.setConstant(n, -1);
-  for (VectorX* v : {&solution_, &cg_residual_, &cg_preconditioned_, &cg_direction_, &cg_product_,
-                     &edit_scratch_, &summed_column_})
+  for (VectorX* v : {&rhs_, &forward_, &solution_, &cg_residual_, &cg_preconditioned_,
+                     &cg_direction_, &cg_product_, &edit_scratch_, &summed_column_})
     v->setZero(n);
   reduced_hessian_.setZero(n, n);
   cholesky_.setZero(n, n);
@@ -61,6 +61,7 @@ void ReducedFactor::compute_column(int v, int begin, int end) {
 bool ReducedFactor::refactor() {
   ++stats_.refactorizations;
   broken_ = false;
+  forward_valid_ = false;
   if (size_ == 0) {
     exact_ = true;
     return true;
@@ -76,7 +77,8 @@ bool ReducedFactor::refactor() {
 
 //! Appends the free segment whose first member is `first` as reduced variable size(); borders
 //! L unless `bulk` (the caller refactorises).
-void ReducedFactor::append(const WorkingSet& working_set, int first, bool bulk) {
+void ReducedFactor::append(const WorkingSet& working_set, int first, bool bulk,
+                           const VectorX& gradient) {
   const int v = size_;
   chain_(v) = first % shape_.chains;
   first_stage_(v) = first / shape_.chains;
@@ -87,7 +89,11 @@ void ReducedFactor::append(const WorkingSet& working_set, int first, bool bulk) 
   ++size_;
   compute_column(v, 0, v + 1);
   for (int u = 0; u < v; ++u) reduced_hessian_(v, u) = reduced_hessian_(u, v);
-  if (bulk || broken_) return;
+  rhs_(v) = -gather(gradient.data(), v);
+  if (bulk || broken_) {
+    forward_valid_ = false;
+    return;
+  }
   ++stats_.appends;
   // [L 0; wᵀ d]: L·w = R(0:v, v), d² = R(v, v) − wᵀw (its Schur complement).
   auto w = edit_scratch_.head(v);
@@ -100,6 +106,8 @@ void ReducedFactor::append(const WorkingSet& working_set, int first, bool bulk) 
   }
   cholesky_.row(v).head(v) = w.transpose();
   cholesky_(v, v) = std::sqrt(d2);
+  // [L 0; wᵀ d]⁻¹ on [r; r_v]: the old w and one new entry.
+  if (forward_valid_) forward_(v) = (rhs_(v) - w.dot(forward_.head(v))) / cholesky_(v, v);
 }
 
 //! Removes reduced variable u: deletes its row and column from L (the trailing block takes a
@@ -108,9 +116,14 @@ void ReducedFactor::remove(int u) {
   ++stats_.removals;
   MatrixX& L = cholesky_;
   const int r = size_ - u - 1;
+  if (broken_) forward_valid_ = false;
   if (!broken_ && r > 0) {
     auto deleted = edit_scratch_.head(r);
     deleted = L.col(u).segment(u + 1, r);
+    // w's tail takes the same rotations as L's columns, with w_u in the place of the deleted
+    // column: [L₃₃ l₃₂]·[w₃; w_u] is unchanged by them, and the new w₃ solves L₃₃'·w₃ = r₃ − L₃₁w₁.
+    const bool rotate_forward = forward_valid_;
+    double carried = forward_valid_ ? forward_(u) : 0.0;
     for (int k = 0; k < r; ++k) {
       const int kk = u + 1 + k;
       const double diag = L(kk, kk);
@@ -119,6 +132,11 @@ void ReducedFactor::remove(int u) {
       const double root = std::sqrt(diag * diag + deleted(k) * deleted(k));
       const double c = root / diag, s = deleted(k) / diag;
       L(kk, kk) = root;
+      if (rotate_forward) {
+        const double wk = forward_(kk);
+        forward_(kk) = (wk + s * carried) / c;
+        carried = (carried - s * wk) / c;
+      }
       const int rest = r - k - 1;
       if (rest > 0) {
         auto column = L.col(kk).segment(kk + 1, rest);
@@ -143,6 +161,10 @@ void ReducedFactor::remove(int u) {
       }
     }
   }
+  for (VectorX* v : {&rhs_, &forward_}) {
+    double* data = v->data();
+    std::copy(data + u + 1, data + size_, data + u);
+  }
   position_by_first_index_(first_index_(u)) = -1;
   if (last_stage_(u) > first_stage_(u)) --num_multi_member_;
   for (int c = u + 1; c < size_; ++c) {
@@ -155,7 +177,13 @@ void ReducedFactor::remove(int u) {
   --size_;
 }
 
-bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian) {
+void ReducedFactor::load_rhs(const VectorX& gradient) {
+  for (int u = 0; u < size_; ++u) rhs_(u) = -gather(gradient.data(), u);
+  forward_valid_ = false;
+}
+
+bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian,
+                         const VectorX& gradient) {
   hessian_ = &H;
   // Only the chains rebuilt since the last sync can have changed segments. A variable stays
   // when a free segment still starts where it starts and ends where it ends.
@@ -170,6 +198,7 @@ bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool n
     // The lower triangle only: it is all that CG, the factorisation and bordering read.
     for (int v = 0; v < size_; ++v) compute_column(v, v, size_);
     exact_ = false;
+    forward_valid_ = false;
   }
   // The free segments of the changed chains that have no variable yet, in chain order.
   const int N = shape_.stages, m = shape_.chains;
@@ -182,7 +211,7 @@ bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool n
     for (int k = 0; k < working_set.num_changed_chains(); ++k)
       for (int s = 0, j = working_set.changed_chain(k); s < N; ++s, j += m)
         if (working_set.free_segment_of(j) == j && position_by_first_index_(j) < 0)
-          append(working_set, j, bulk);
+          append(working_set, j, bulk, gradient);
   if (bulk || broken_) return refactor();
   return true;
 }
@@ -194,8 +223,9 @@ void ReducedFactor::apply_factor_inverse(VectorX& v) const {
   L.transpose().triangularView<Eigen::Upper>().solveInPlace(head);
 }
 
-bool ReducedFactor::solve(const VectorX& rhs, bool want_exact, double dual_scale) {
+bool ReducedFactor::solve(bool want_exact, double dual_scale) {
   const int nv = size_;
+  const VectorX& rhs = rhs_;
   const double tolerance =
       kSolveTolerance * std::max(dual_scale, rhs.head(nv).lpNorm<Eigen::Infinity>());
   if (rhs.head(nv).lpNorm<Eigen::Infinity>() <= tolerance) {
@@ -234,8 +264,14 @@ bool ReducedFactor::solve(const VectorX& rhs, bool want_exact, double dual_scale
     }
     if (!refactor()) return false;
   }
-  solution_.head(nv) = rhs.head(nv);
-  apply_factor_inverse(solution_);
+  const auto L = cholesky_.topLeftCorner(nv, nv);
+  if (!forward_valid_) {
+    forward_.head(nv) = rhs.head(nv);
+    L.triangularView<Eigen::Lower>().solveInPlace(forward_.head(nv));
+    forward_valid_ = true;
+  }
+  solution_.head(nv) = forward_.head(nv);
+  L.transpose().triangularView<Eigen::Upper>().solveInPlace(solution_.head(nv));
   return solution_.head(nv).allFinite();
 }
 

@@ -12,6 +12,11 @@
 //   - a new segment is appended: L is bordered with one row (one forward substitution).
 // L·Lᵀ = R exactly while exact(); a new H makes L the factor of an earlier R, which then
 // preconditions conjugate gradients on the new one (solve()).
+//
+// It also carries the reduced right-hand side r = −Sᵀ(Hx + g) and, while L is exact, its forward
+// solve w = L⁻¹·r through the same edits (a removal rotates w with the Givens rotations that
+// update L, an append borders it with one entry), and a step of length α along R⁻¹·r scales both
+// by 1 − α (Sᵀ H S Δz = r). A step direction Δz = L⁻ᵀ·w is then one triangular solve, not two.
 #include <Eigen/Core>
 
 #include "cdpr/core/types.hpp"
@@ -31,7 +36,16 @@ class ReducedFactor {
   //! solve): removes the stale ones, appends the new ones (or refactorises when they are
   //! many), and, when `new_hessian` (H differs from the one R was computed with), recomputes R
   //! for H, leaving L as the preconditioner. False when a refactorisation failed.
-  bool sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian);
+  //! `gradient` (G = Hx + g) gives r at the new reduced variables.
+  bool sync(const WorkingSet& working_set, const MatrixX& H, bool new_hessian,
+            const VectorX& gradient);
+  //! r = −SᵀG afresh for every reduced variable (and w to be recomputed).
+  void load_rhs(const VectorX& gradient);
+  //! r and w after a step of length α along the last solution: both times (1 − α).
+  void scale_rhs(double factor) {
+    rhs_.head(size_) *= factor;
+    forward_.head(size_) *= factor;
+  }
 
   //! Number of reduced variables (= the working set's free segments after sync()).
   int size() const { return size_; }
@@ -43,10 +57,11 @@ class ReducedFactor {
   //! Σ of v over the members of reduced variable u (stages first…last of its chain).
   double gather(const double* v, int u) const;
 
-  //! Solves R·solution = rhs (first size() entries) to 1e-11 of max(dual_scale, ‖rhs‖∞):
-  //! directly when L is exact, else by CG preconditioned with L, refactorising when they do not
-  //! converge within a few iterations or when `want_exact`. False on a numerical failure.
-  bool solve(const VectorX& rhs, bool want_exact, double dual_scale);
+  //! Solves R·solution = r (the carried right-hand side) to 1e-11 of max(dual_scale, ‖r‖∞):
+  //! directly when L is exact (one triangular solve with the carried w), else by CG
+  //! preconditioned with L, refactorising when they do not converge within a few iterations or
+  //! when `want_exact`. False on a numerical failure.
+  bool solve(bool want_exact, double dual_scale);
   const VectorX& solution() const { return solution_; }
 
   const Stats& stats() const { return stats_; }
@@ -55,7 +70,7 @@ class ReducedFactor {
  private:
   void compute_column(int v, int begin, int end);
   bool refactor();
-  void append(const WorkingSet& working_set, int first, bool bulk);
+  void append(const WorkingSet& working_set, int first, bool bulk, const VectorX& gradient);
   void remove(int u);
   //! v ← (L·Lᵀ)⁻¹·v on the first size() entries.
   void apply_factor_inverse(VectorX& v) const;
@@ -74,6 +89,9 @@ class ReducedFactor {
   bool exact_ = false;       //!< L·Lᵀ = R
   bool broken_ = false;      //!< a bordering step lost positive definiteness: refactorise
 
+  VectorX rhs_;      //!< r = −SᵀG in factor order
+  VectorX forward_;  //!< w = L⁻¹·r while forward_valid_
+  bool forward_valid_ = false;
   VectorX solution_;
   // Conjugate gradients: residual, preconditioned residual, direction, R·direction.
   VectorX cg_residual_, cg_preconditioned_, cg_direction_, cg_product_;
