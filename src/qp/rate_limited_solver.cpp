@@ -43,9 +43,10 @@ struct RateLimitedSolver::Impl {
     const int n = shape.size;
     limits.resize(n);
     multipliers.resize(n);
-    for (VectorX* v : {&x, &gradient, &step, &reach_lower, &reach_upper, &guess_x, &last_x})
+    for (VectorX* v : {&x, &gradient, &gradient_now, &pending_step, &step, &reach_lower,
+                       &reach_upper, &guess_x, &last_x})
       v->setZero(n);
-    moving.setZero(n);
+    for (Eigen::VectorXi* v : {&moving, &pending_list, &pending_mark}) v->setZero(n);
     for (ActiveSet* set : {&guess_set, &last_set, &active_set}) {
       set->bounds.setZero(n);
       set->rows.setZero(n);
@@ -67,8 +68,12 @@ struct RateLimitedSolver::Impl {
   VectorX x;                //!< the iterate (feasible throughout)
   VectorX gradient;         //!< G = Hx + g at x
   double dual_scale = 1.0;  //!< max(1, ‖Hx‖∞, ‖g‖∞) when G was last computed afresh
-  VectorX step;             //!< p = S·Δz, the step of every variable (0 but at `moving`)
-  Eigen::VectorXi moving;   //!< the variables of the free segments (num_moving of them)
+  VectorX pending_step;     //!< Σ α·p of the steps not yet in G (0 but at pending_list)
+  Eigen::VectorXi pending_list, pending_mark;  //!< the variables they moved; 1 at those
+  int num_pending = 0;
+  VectorX gradient_now;    //!< current_gradient()'s G on the changed chains
+  VectorX step;            //!< p = S·Δz, the step of every variable (0 but at `moving`)
+  Eigen::VectorXi moving;  //!< the variables of the free segments (num_moving of them)
   int num_moving = 0;
   VectorX reach_lower, reach_upper;  //!< make_feasible's intervals
   int iterations = 0;                //!< working-set changes of the running solve
@@ -83,6 +88,11 @@ struct RateLimitedSolver::Impl {
 
   void compute_gradient() {
     const Problem& P = *problem;
+    for (int k = 0; k < num_pending; ++k) {  // G afresh: the pending steps are in x
+      pending_step(pending_list(k)) = 0.0;
+      pending_mark(pending_list(k)) = 0;
+    }
+    num_pending = 0;
     gradient.noalias() = P.H * x;
     dual_scale = std::max({1.0, gradient.lpNorm<Eigen::Infinity>(), P.g.lpNorm<Eigen::Infinity>()});
     gradient += P.g;
@@ -95,22 +105,55 @@ struct RateLimitedSolver::Impl {
     return ++iterations < settings.max_iterations;
   }
 
-  //! G += α·H·p. H·p is a sum of H's columns at the moving variables (p is 0 elsewhere): a few
-  //! columns when most segments are fixed, so the product skips the others when that is cheaper.
-  void update_gradient(double alpha) {
+  //! x moved by α·p: G is brought up to date lazily (flush_gradient()), because a step that a
+  //! constraint blocks is followed by another step, and only the gradient at the members of the
+  //! segments that constraint creates is needed before it (current_gradient()).
+  void record_step(double alpha) {
+    for (int k = 0; k < num_moving; ++k) {
+      const int j = moving(k);
+      if (!pending_mark(j)) pending_mark(j) = 1, pending_list(num_pending++) = j;
+      pending_step(j) += alpha * step(j);
+    }
+  }
+
+  //! G += H·Δx for the steps Δx recorded since the last flush. H·Δx is a sum of H's columns at
+  //! the variables that moved: a few columns when most segments are fixed, so the product skips
+  //! the others when that is cheaper.
+  void flush_gradient() {
+    if (num_pending == 0) return;
     const MatrixX& H = problem->H;
-    if (2 * num_moving > shape.size) {
-      gradient.noalias() += alpha * H * step;
-      return;
+    if (2 * num_pending > shape.size) {
+      gradient.noalias() += H * pending_step;
+    } else {
+      // Four columns per pass over G (one pass per column would stream G through memory each
+      // time).
+      int k = 0;
+      for (; k + 4 <= num_pending; k += 4) {
+        const int j0 = pending_list(k), j1 = pending_list(k + 1), j2 = pending_list(k + 2),
+                  j3 = pending_list(k + 3);
+        gradient += pending_step(j0) * H.col(j0) + pending_step(j1) * H.col(j1) +
+                    pending_step(j2) * H.col(j2) + pending_step(j3) * H.col(j3);
+      }
+      for (; k < num_pending; ++k)
+        gradient += pending_step(pending_list(k)) * H.col(pending_list(k));
     }
-    // Four columns per pass over G (one pass per column would stream G through memory each time).
-    int k = 0;
-    for (; k + 4 <= num_moving; k += 4) {
-      const int j0 = moving(k), j1 = moving(k + 1), j2 = moving(k + 2), j3 = moving(k + 3);
-      gradient += (alpha * step(j0)) * H.col(j0) + (alpha * step(j1)) * H.col(j1) +
-                  (alpha * step(j2)) * H.col(j2) + (alpha * step(j3)) * H.col(j3);
+    for (int k = 0; k < num_pending; ++k) {
+      pending_step(pending_list(k)) = 0.0;
+      pending_mark(pending_list(k)) = 0;
     }
-    for (; k < num_moving; ++k) gradient += (alpha * step(moving(k))) * H.col(moving(k));
+    num_pending = 0;
+  }
+
+  //! G up to date on the chains changed since the last sync (all the factor reads of it there),
+  //! without flushing: one column of H per member, against the pending steps.
+  const VectorX& current_gradient() {
+    if (num_pending == 0) return gradient;
+    const MatrixX& H = problem->H;
+    const int N = shape.stages, m = shape.chains;
+    for (int k = 0; k < working_set.num_changed_chains(); ++k)
+      for (int s = 0, j = working_set.changed_chain(k); s < N; ++s, j += m)
+        gradient_now(j) = gradient(j) + H.col(j).dot(pending_step);
+    return gradient_now;
   }
 
   //! p = S·Δz: every member of a free segment moves with its reduced variable. Lists the moving
@@ -173,7 +216,8 @@ struct RateLimitedSolver::Impl {
     compute_gradient();
     bool fresh = new_hessian, first_sync = true;
     for (;;) {
-      if (!factor.sync(working_set, problem->H, fresh, gradient)) return Status::numerical_failure;
+      if (!factor.sync(working_set, problem->H, fresh, current_gradient()))
+        return Status::numerical_failure;
       // The factor carries the reduced gradient Sᵀ(Hx + g) from here on (see reduced_factor.hpp).
       if (first_sync) factor.load_rhs(gradient);
       working_set.clear_changed_chains();
@@ -188,7 +232,7 @@ struct RateLimitedSolver::Impl {
         const double alpha = ratio_test(block, block_side);
         if (alpha > 0.0) {  // a degenerate step (a constraint blocks at once) moves nothing
           for (int k = 0; k < num_moving; ++k) x(moving(k)) += alpha * step(moving(k));
-          update_gradient(alpha);
+          record_step(alpha);
           factor.scale_rhs(1.0 - alpha);
         }
         if (block >= 0) {
@@ -199,6 +243,7 @@ struct RateLimitedSolver::Impl {
           continue;
         }
       }
+      flush_gradient();
       const int drop = multipliers.compute(working_set, limits, gradient, dual_scale);
       if (drop < 0) {
         if (iterations > 0) {  // G was updated along the way: the multipliers from a fresh one
@@ -240,6 +285,7 @@ struct RateLimitedSolver::Impl {
     } else {
       working_set.select_active(limits, x, guess_set.bounds, guess_set.rows, any_side);
       status = run(true);
+      flush_gradient();  // a run that stopped early may have steps pending
       if (status == Status::iteration_limit || status == Status::numerical_failure)
         multipliers.compute(working_set, limits, gradient, dual_scale);
     }
