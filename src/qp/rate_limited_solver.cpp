@@ -34,6 +34,13 @@ constexpr double kCertificateLimit = 1e-6;
 // exact factor then pays for itself, each later change costs two triangular solves instead of a
 // few CG iterations.
 constexpr int kRefactorAfterChanges = 2;
+// Drops in a row whose step no constraint blocked before the method drops several constraints
+// at once (the most wrong ones: 2, then 4, … up to kMostDropsAtOnce). A hot start that kept many
+// bounds the plan has since left (the strong gust's recovery: 80 drops, each followed by a full
+// step) then takes a few steps, not one per drop; a block returns to one drop at a time, the
+// usual method, so noise's drop-and-block pivots are unchanged.
+constexpr int kDropsBeforeBatching = 2;
+constexpr int kMostDropsAtOnce = 16;
 
 }  // namespace
 
@@ -215,6 +222,8 @@ struct RateLimitedSolver::Impl {
     working_set.rebuild(limits, x);
     compute_gradient();
     bool fresh = new_hessian, first_sync = true;
+    bool after_drop = false;
+    int unblocked_drops = 0;  // drops in a row whose step nothing blocked
     for (;;) {
       if (!factor.sync(working_set, problem->H, fresh, current_gradient()))
         return Status::numerical_failure;
@@ -235,6 +244,9 @@ struct RateLimitedSolver::Impl {
           record_step(alpha);
           factor.scale_rhs(1.0 - alpha);
         }
+        if (after_drop) unblocked_drops = block >= 0 ? 0 : unblocked_drops + 1;
+        if (block >= 0) unblocked_drops = 0;
+        after_drop = false;
         if (block >= 0) {
           if (!change_working_set(block, block_side)) {
             compute_gradient();
@@ -252,9 +264,16 @@ struct RateLimitedSolver::Impl {
         }
         return Status::solved;
       }
-      if (!change_working_set(drop, 0)) {
-        compute_gradient();
-        return Status::iteration_limit;
+      after_drop = true;
+      const int batch = unblocked_drops >= kDropsBeforeBatching
+                            ? std::min(kMostDropsAtOnce, 1 << std::min(unblocked_drops - 1, 8))
+                            : 1;
+      const int count = batch > 1 ? multipliers.select_most_wrong(batch) : 1;
+      for (int k = 0; k < count; ++k) {
+        if (!change_working_set(batch > 1 ? multipliers.wrong_id(k) : drop, 0)) {
+          compute_gradient();
+          return Status::iteration_limit;
+        }
       }
     }
   }

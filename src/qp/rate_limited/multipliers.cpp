@@ -1,5 +1,7 @@
 #include "multipliers.hpp"
 
+#include <algorithm>
+
 namespace cdpr::qp::rate_limited {
 
 namespace {
@@ -11,6 +13,17 @@ constexpr double kDualTolerance = 1e-11;
 void Multipliers::resize(int n) {
   bounds.setZero(n);
   rows.setZero(n);
+  wrong_ids_.setZero(2 * n);
+  order_.setZero(2 * n);
+  wrongness_.setZero(2 * n);
+}
+
+int Multipliers::select_most_wrong(int count) {
+  for (int k = 0; k < num_wrong_; ++k) order_(k) = k;
+  const int chosen = std::min(count, num_wrong_);
+  std::partial_sort(order_.data(), order_.data() + chosen, order_.data() + num_wrong_,
+                    [this](int a, int b) { return wrongness_(a) > wrongness_(b); });
+  return chosen;
 }
 
 void Multipliers::clear() {
@@ -26,11 +39,20 @@ int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, co
   const Eigen::VectorXi& row_side = working_set.row_side;
   clear();
   // The most wrong sign so far, found while the multipliers are written (one pass over n).
-  double worst = kDualTolerance * dual_scale;
+  const double tolerance = kDualTolerance * dual_scale;
+  double worst = tolerance;
   int id = -1;
+  num_wrong_ = 0;
+  auto note_wrong = [&](int constraint, double wrong) {
+    wrong_ids_(num_wrong_) = constraint;
+    wrongness_(num_wrong_++) = wrong;
+  };
   auto check_row = [&](int j) {
     const double wrong = -row_side(j) * rows(j);
-    if (wrong > worst && !limits.row_is_equality(j)) worst = wrong, id = n + j;
+    if (wrong > tolerance && !limits.row_is_equality(j)) {
+      note_wrong(n + j, wrong);
+      if (wrong > worst) worst = wrong, id = n + j;
+    }
   };
   for (int i = 0; i < m; ++i) {
     int a = 0;
@@ -62,7 +84,10 @@ int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, co
         const int j = f * m + i;
         bounds(j) = -total;
         const double wrong = -bound_side(j) * bounds(j);
-        if (wrong > worst && !limits.bound_is_equality(j)) worst = wrong, id = j;
+        if (wrong > tolerance && !limits.bound_is_equality(j)) {
+          note_wrong(j, wrong);
+          if (wrong > worst) worst = wrong, id = j;
+        }
       }
       if (f == -2) {
         rows(i) = -total;

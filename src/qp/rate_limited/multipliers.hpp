@@ -26,6 +26,18 @@ struct Multipliers {
   //! constraint with lower = upper has no wrong sign.
   int compute(const WorkingSet& working_set, const Limits& limits, const VectorX& gradient,
               double dual_scale);
+
+  //! After compute(): puts the `count` (or fewer) constraints with the most wrong signs first in
+  //! wrong_ids() (ids as compute() returns them, most wrong first); returns how many.
+  int select_most_wrong(int count);
+  int wrong_id(int k) const { return wrong_ids_(order_(k)); }
+
+ private:
+  // Every constraint compute() found with a wrong sign, and by how much (its |y| on the wrong
+  // side); order_ indexes them for the partial sort.
+  Eigen::VectorXi wrong_ids_, order_;
+  VectorX wrongness_;
+  int num_wrong_ = 0;
 };
 
 }  // namespace cdpr::qp::rate_limited
