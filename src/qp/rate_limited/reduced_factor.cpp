@@ -57,12 +57,6 @@ void ReducedFactor::compute_column(int v, int begin, int end) {
   }
 }
 
-void ReducedFactor::refresh_hessian() {
-  if (!hessian_stale_) return;
-  for (int v = 0; v < size_; ++v) compute_column(v, v, size_);
-  hessian_stale_ = false;
-}
-
 //! Factorises R afresh. False when it is not (numerically) positive definite.
 bool ReducedFactor::refactor() {
   ++stats_.refactorizations;
@@ -72,7 +66,6 @@ bool ReducedFactor::refactor() {
     exact_ = true;
     return true;
   }
-  refresh_hessian();
   auto block = cholesky_.topLeftCorner(size_, size_);
   block.triangularView<Eigen::Lower>() = reduced_hessian_.topLeftCorner(size_, size_);
   Eigen::Ref<MatrixX> in_place(block);
@@ -153,20 +146,21 @@ void ReducedFactor::remove(int u) {
       }
     }
   }
-  // Close the gap in L's lower triangle: rows below u move up one, columns right of u move left
-  // one (contiguous column pieces, so plain memory moves). R is left for refresh_hessian().
-  for (int c = 0; c < size_; ++c) {
-    if (c == u) continue;
-    const double* from = L.col(c).data();
-    if (c < u) {
-      double* to = L.col(c).data();
-      std::copy(from + u + 1, from + size_, to + u);
-    } else {
-      double* to = L.col(c - 1).data();
-      std::copy(from + c, from + size_, to + c - 1);
+  // Close the gap in the lower triangles of L and R: rows below u move up one, columns right of
+  // u move left one (contiguous column pieces, so plain memory moves).
+  for (MatrixX* matrix : {&L, &reduced_hessian_}) {
+    for (int c = 0; c < size_; ++c) {
+      if (c == u) continue;
+      const double* from = matrix->col(c).data();
+      if (c < u) {
+        double* to = matrix->col(c).data();
+        std::copy(from + u + 1, from + size_, to + u);
+      } else {
+        double* to = matrix->col(c - 1).data();
+        std::copy(from + c, from + size_, to + c - 1);
+      }
     }
   }
-  hessian_stale_ = true;
   for (VectorX* v : {&rhs_, &forward_}) {
     double* data = v->data();
     std::copy(data + u + 1, data + size_, data + u);
@@ -203,7 +197,6 @@ bool ReducedFactor::sync(const WorkingSet& working_set, const MatrixX& H, bool n
   if (new_hessian) {
     // The lower triangle only: it is all that CG, the factorisation and bordering read.
     for (int v = 0; v < size_; ++v) compute_column(v, v, size_);
-    hessian_stale_ = false;
     exact_ = false;
     forward_valid_ = false;
   }
@@ -241,7 +234,6 @@ bool ReducedFactor::solve(bool want_exact, double dual_scale) {
   }
   if (!exact_ && want_exact && !refactor()) return false;
   if (!exact_) {
-    refresh_hessian();
     // CG on R, preconditioned with the factor of an earlier R (one R·v product per iteration).
     auto step = solution_.head(nv);
     auto r = cg_residual_.head(nv);

@@ -70,7 +70,6 @@ class ReducedFactor {
  private:
   void compute_column(int v, int begin, int end);
   bool refactor();
-  void refresh_hessian();
   void append(const WorkingSet& working_set, int first, bool bulk, const VectorX& gradient);
   void remove(int u);
   //! v ← (L·Lᵀ)⁻¹·v on the first size() entries.
@@ -85,13 +84,10 @@ class ReducedFactor {
   Eigen::VectorXi chain_, first_stage_, last_stage_, first_index_;
   Eigen::VectorXi position_by_first_index_;  //!< n: position of the variable starting at j, or −1
 
-  MatrixX reduced_hessian_;  //!< R, lower triangle, size()×size() used (unless hessian_stale_)
-  //! A removal left R's lower triangle behind (its gap is not closed: only a refactorisation and
-  //! CG read R whole, far less often than the factor is edited); refresh_hessian() gathers it.
-  bool hessian_stale_ = false;
-  MatrixX cholesky_;     //!< L, lower
-  bool exact_ = false;   //!< L·Lᵀ = R
-  bool broken_ = false;  //!< a bordering step lost positive definiteness: refactorise
+  MatrixX reduced_hessian_;  //!< R, lower triangle, size()×size() used
+  MatrixX cholesky_;         //!< L, lower
+  bool exact_ = false;       //!< L·Lᵀ = R
+  bool broken_ = false;      //!< a bordering step lost positive definiteness: refactorise
 
   VectorX rhs_;      //!< r = −SᵀG in factor order
   VectorX forward_;  //!< w = L⁻¹·r while forward_valid_
