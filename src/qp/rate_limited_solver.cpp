@@ -39,7 +39,7 @@ constexpr int kRefactorAfterChanges = 2;
 // bounds the plan has since left (the strong gust's recovery: 80 drops, each followed by a full
 // step) then takes a few steps, not one per drop; a block returns to one drop at a time, the
 // usual method, so noise's drop-and-block pivots are unchanged.
-constexpr int kDropsBeforeBatching = 2;
+constexpr int kDropsBeforeBatching = 3;
 constexpr int kMostDropsAtOnce = 16;
 
 }  // namespace
