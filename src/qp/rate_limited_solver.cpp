@@ -151,15 +151,24 @@ struct RateLimitedSolver::Impl {
     num_pending = 0;
   }
 
-  //! G up to date on the chains changed since the last sync (all the factor reads of it there),
+  //! G up to date where the next sync reads it: at the members of the changed chains' free
+  //! segments that have no reduced variable yet (a segment that only became fixed needs none),
   //! without flushing: one column of H per member, against the pending steps.
   const VectorX& current_gradient() {
     if (num_pending == 0) return gradient;
     const MatrixX& H = problem->H;
     const int N = shape.stages, m = shape.chains;
-    for (int k = 0; k < working_set.num_changed_chains(); ++k)
-      for (int s = 0, j = working_set.changed_chain(k); s < N; ++s, j += m)
+    for (int k = 0; k < working_set.num_changed_chains(); ++k) {
+      const int chain = working_set.changed_chain(k);
+      for (int s = 0, j = chain; s < N; ++s, j += m) {
+        const int first = working_set.free_segment_of(j);
+        if (first < 0) continue;
+        const int u = factor.position_of_segment(first);
+        const int last = shape.at(working_set.last_stage_of_segment(first), chain);
+        if (u >= 0 && factor.last_index(u) == last) continue;  // kept as it is
         gradient_now(j) = gradient(j) + H.col(j).dot(pending_step);
+      }
+    }
     return gradient_now;
   }
 
