@@ -256,6 +256,29 @@ TEST(RateLimitedSolver, ManyWorkingSetChangesEditTheFactor) {
   EXPECT_GT(work.removals, 30);
 }
 
+TEST(RateLimitedSolver, HotStartsFarFromTheAnswerDropManyConstraintsExactly) {
+  // Hot-started from an answer with many active constraints onto the same limits with a
+  // gradient whose minimiser is the interior point x_f: nearly every constraint must leave, most
+  // of them with steps that nothing blocks, which is where the solver drops several at once.
+  // Every answer must still be the dense solver's, with a certificate from scratch.
+  const int N = 20, m = 8;
+  RateLimitedSolver solver(N, m);
+  DenseSolver dense(N * m, N * m, 0);
+  Result answer, reference;
+  int changes = 0;
+  for (unsigned seed = 700; seed < 706; ++seed) {
+    const Problem pulled = rate_problem(seed, N, m, 4.0);
+    const Problem interior = rate_problem(seed, N, m, 0.0);  // same H and limits, g = −H·x_f
+    ASSERT_EQ(solver.solve(pulled, answer), Status::solved) << seed;
+    ASSERT_EQ(solver.solve_shifted(interior, answer, 0), Status::solved) << seed;
+    ASSERT_EQ(dense.solve(interior, reference), Status::solved) << seed;
+    EXPECT_LT(relative_difference(answer.x, reference.x), 1e-9) << seed;
+    EXPECT_LT(kkt_certificate(interior, answer).max_relative(), 1e-9) << seed;
+    changes += answer.iterations;
+  }
+  EXPECT_GT(changes, 6 * 20);
+}
+
 TEST(RateLimitedSolver, NoisySequencesNearAVertexStayExact) {
   // The MPC's QP under measurement noise: tight rate windows and a strong pull put nearly every
   // variable on a fixed segment, and a noisy gradient moves tens of constraints per solve (drops
