@@ -70,13 +70,25 @@ KktCertificate kkt_certificate_given_row_products(const Problem& problem, const 
       workspace.Ax.size() != m || workspace.At_y.size() != n)
     throw ArgumentError("qp::kkt_certificate: x/y sizes do not match the problem");
 
-  VectorX& Hx = workspace.Hx;
+  workspace.Hx.resize(n);
+  workspace.Hx.noalias() = problem.H * x;
+  return kkt_certificate_given_products(problem, x, y_bounds, y_rows, y_eq, workspace);
+}
+
+KktCertificate kkt_certificate_given_products(const Problem& problem, const VectorX& x,
+                                              const VectorX& y_bounds, const VectorX& y_rows,
+                                              const VectorX& y_eq, KktWorkspace& workspace) {
+  const Eigen::Index n = problem.num_variables(), m = problem.num_rows(),
+                     p = problem.num_equalities();
+  if (x.size() != n || y_bounds.size() != n || y_rows.size() != m || y_eq.size() != p ||
+      workspace.Ax.size() != m || workspace.At_y.size() != n || workspace.Hx.size() != n)
+    throw ArgumentError("qp::kkt_certificate: x/y sizes do not match the problem");
+
+  const VectorX& Hx = workspace.Hx;
   const VectorX& At_y = workspace.At_y;
   VectorX& Aeqt_y = workspace.Aeqt_y;
   const VectorX& Ax = workspace.Ax;
   VectorX& Aeq_x = workspace.Aeq_x;
-  Hx.resize(n);
-  Hx.noalias() = problem.H * x;
   Aeqt_y.setZero(n);
   Aeq_x.setZero(p);
   if (p > 0) {

@@ -90,8 +90,9 @@ struct RateLimitedSolver::Impl {
   bool have_last = false;  //!< last_x / last_set hold an answer to hot-start from
   VectorX last_x;
   ActiveSet last_set;
-  ActiveSet active_set;  //!< the working set at the end of the last solve
-  KktWorkspace kkt_workspace;
+  ActiveSet active_set;        //!< the working set at the end of the last solve
+  KktWorkspace kkt_workspace;  //!< the certificate's scratch; Hx = H·x while product_at_x
+  bool product_at_x = false;
 
   void compute_gradient() {
     const Problem& P = *problem;
@@ -100,15 +101,20 @@ struct RateLimitedSolver::Impl {
       pending_mark(pending_list(k)) = 0;
     }
     num_pending = 0;
-    gradient.noalias() = P.H * x;
-    dual_scale = std::max({1.0, gradient.lpNorm<Eigen::Infinity>(), P.g.lpNorm<Eigen::Infinity>()});
-    gradient += P.g;
+    // H·x kept for the certificate: computed afresh here, it is the certificate's own product
+    // while x stays where it is.
+    VectorX& Hx = kkt_workspace.Hx;
+    Hx.noalias() = P.H * x;
+    product_at_x = true;
+    dual_scale = std::max({1.0, Hx.lpNorm<Eigen::Infinity>(), P.g.lpNorm<Eigen::Infinity>()});
+    gradient = Hx + P.g;
   }
 
   //! Adds (side ≠ 0) or drops constraint `id` (bound j as j, row j as n + j), re-cuts the
   //! segments; false when that was the last iteration allowed.
   bool change_working_set(int id, int side) {
-    working_set.change(id, side, limits, x);
+    working_set.change(id, side, limits, x);  // re-cutting a chain may move x by rounding
+    product_at_x = false;
     return ++iterations < settings.max_iterations;
   }
 
@@ -116,6 +122,7 @@ struct RateLimitedSolver::Impl {
   //! constraint blocks is followed by another step, and only the gradient at the members of the
   //! segments that constraint creates is needed before it (current_gradient()).
   void record_step(double alpha) {
+    product_at_x = false;
     for (int k = 0; k < num_moving; ++k) {
       const int j = moving(k);
       if (!pending_mark(j)) pending_mark(j) = 1, pending_list(num_pending++) = j;
@@ -300,6 +307,7 @@ struct RateLimitedSolver::Impl {
       throw ArgumentError("qp::RateLimitedSolver::solve: g is not finite or a bound is NaN");
     problem = &P;
     limits.load(P);
+    product_at_x = false;
     Status status;
     iterations = 0;
     if (!rate_limited::make_feasible(shape, limits, guess_x, reach_lower, reach_upper, x)) {
@@ -333,8 +341,12 @@ struct RateLimitedSolver::Impl {
         Ax(j) = j >= m ? result.x(j) - result.x(j - m) : result.x(j);
         At_y(j) = j + m < n ? result.y_rows(j) - result.y_rows(j + m) : result.y_rows(j);
       }
-      result.kkt = kkt_certificate_given_row_products(P, result.x, result.y_bounds, result.y_rows,
-                                                      result.y_eq, kkt_workspace);
+      result.kkt =
+          product_at_x
+              ? kkt_certificate_given_products(P, result.x, result.y_bounds, result.y_rows,
+                                               result.y_eq, kkt_workspace)
+              : kkt_certificate_given_row_products(P, result.x, result.y_bounds, result.y_rows,
+                                                   result.y_eq, kkt_workspace);
       if (status == Status::solved && !(result.kkt.max_relative() <= kCertificateLimit))
         result.status = Status::numerical_failure;
     }

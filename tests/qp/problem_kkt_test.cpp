@@ -104,5 +104,31 @@ TEST(KktCertificate, AcceptsTheOptimumAndMeasuresEachDefect) {
   EXPECT_THROW(kkt_certificate(p, x, yb, none, none), ArgumentError);
 }
 
+TEST(KktCertificate, GivenProductsAreTheCertificatesOwn) {
+  // The variant that takes H·x, A·x and Aᵀ·y from the caller agrees with the one that computes
+  // them, and it does use the given H·x (a wrong one shows as a stationarity defect).
+  const Problem p = one_dimensional();
+  const VectorX none = VectorX::Zero(0);
+  VectorX x(1), yb(1), yr(1);
+  x << 1.5;
+  yb << 1.5;
+  yr << 0.5;  // stationarity 1.5 − 3 + 1.5 + 2·0.5 = 1
+  const KktCertificate expected = kkt_certificate(p, x, yb, yr, none);
+  KktWorkspace w;
+  w.Hx = p.H * x;
+  w.Ax = p.A * x;
+  w.At_y = p.A.transpose() * yr;
+  KktCertificate c = kkt_certificate_given_products(p, x, yb, yr, none, w);
+  EXPECT_EQ(c.stationarity, expected.stationarity);
+  EXPECT_EQ(c.primal_residual, expected.primal_residual);
+  EXPECT_EQ(c.dual_residual, expected.dual_residual);
+  EXPECT_EQ(c.complementarity, expected.complementarity);
+  w.Hx(0) += 1.0;
+  c = kkt_certificate_given_products(p, x, yb, yr, none, w);
+  EXPECT_DOUBLE_EQ(c.stationarity, expected.stationarity + 1.0);
+  w.Hx.resize(0);
+  EXPECT_THROW(kkt_certificate_given_products(p, x, yb, yr, none, w), ArgumentError);
+}
+
 }  // namespace
 }  // namespace cdpr::qp

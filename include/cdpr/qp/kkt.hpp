@@ -31,4 +31,10 @@ KktCertificate kkt_certificate_given_row_products(const Problem& problem, const 
                                                   const VectorX& y_bounds, const VectorX& y_rows,
                                                   const VectorX& y_eq, KktWorkspace& workspace);
 
+//! Same again, with workspace.Hx = H·x also filled (a solver that has just computed H·x at this
+//! x afresh for its multipliers: the product is the certificate's, not taken twice).
+KktCertificate kkt_certificate_given_products(const Problem& problem, const VectorX& x,
+                                              const VectorX& y_bounds, const VectorX& y_rows,
+                                              const VectorX& y_eq, KktWorkspace& workspace);
+
 }  // namespace cdpr::qp
