@@ -308,6 +308,12 @@ struct RateLimitedSolver::Impl {
     problem = &P;
     limits.load(P);
     product_at_x = false;
+    // The drop rule's scale: a wrong-signed |y| over √H_jj (see multipliers.hpp).
+    for (int j = 0; j < n; ++j) {
+      const double curvature = P.H(j, j);
+      multipliers.drop_scale(j) =
+          curvature > 0.0 && std::isfinite(curvature) ? 1.0 / std::sqrt(curvature) : 1.0;
+    }
     Status status;
     iterations = 0;
     if (!rate_limited::make_feasible(shape, limits, guess_x, reach_lower, reach_upper, x)) {

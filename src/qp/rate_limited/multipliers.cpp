@@ -13,6 +13,7 @@ constexpr double kDualTolerance = 1e-11;
 void Multipliers::resize(int n) {
   bounds.setZero(n);
   rows.setZero(n);
+  drop_scale.setOnes(n);
   wrong_ids_.setZero(2 * n);
   order_.setZero(2 * n);
   wrongness_.setZero(2 * n);
@@ -40,7 +41,7 @@ int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, co
   clear();
   // The most wrong sign so far, found while the multipliers are written (one pass over n).
   const double tolerance = kDualTolerance * dual_scale;
-  double worst = tolerance;
+  double worst = 0.0;
   int id = -1;
   num_wrong_ = 0;
   auto note_wrong = [&](int constraint, double wrong) {
@@ -50,8 +51,9 @@ int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, co
   auto check_row = [&](int j) {
     const double wrong = -row_side(j) * rows(j);
     if (wrong > tolerance && !limits.row_is_equality(j)) {
-      note_wrong(n + j, wrong);
-      if (wrong > worst) worst = wrong, id = n + j;
+      const double score = wrong * drop_scale(j);
+      note_wrong(n + j, score);
+      if (score > worst) worst = score, id = n + j;
     }
   };
   for (int i = 0; i < m; ++i) {
@@ -85,8 +87,9 @@ int Multipliers::compute(const WorkingSet& working_set, const Limits& limits, co
         bounds(j) = -total;
         const double wrong = -bound_side(j) * bounds(j);
         if (wrong > tolerance && !limits.bound_is_equality(j)) {
-          note_wrong(j, wrong);
-          if (wrong > worst) worst = wrong, id = j;
+          const double score = wrong * drop_scale(j);
+          note_wrong(j, score);
+          if (score > worst) worst = score, id = j;
         }
       }
       if (f == -2) {

@@ -16,11 +16,18 @@ namespace cdpr::qp::rate_limited {
 struct Multipliers {
   VectorX bounds;  //!< y_b, n (OSQP signs: < 0 on an active lower side, > 0 on an upper one)
   VectorX rows;    //!< y_r, n
+  //! n: the constraint to drop is the one with the largest wrong-signed |y|·drop_scale(j) (bound
+  //! j or row j). With 1/√H_jj that is about the largest first-order decrease of the objective
+  //! along the variable the drop frees (y²/(2·H_jj) for a single free variable) rather than the
+  //! largest |y|: on the strong gust's recovery fewer of the bounds a hot start added come back.
+  //! Which constraints count as wrong (and so when the point is optimal) does not depend on it.
+  VectorX drop_scale;
 
   void resize(int n);
   void clear();
   //! From G along the segments of `working_set` (its sides; rebuild() need not have run).
-  //! Returns the working-set constraint whose multiplier has the most wrong sign, beyond a 1e-11
+  //! Returns the working-set constraint whose multiplier has the most wrong sign (scaled by
+  //! drop_scale), of those wrong beyond a 1e-11
   //! fraction of `dual_scale` (rounding is no reason to drop, and dropping on it could cycle):
   //! bound j as j, row j as n + j; −1 when every sign is right (the point is optimal). A
   //! constraint with lower = upper has no wrong sign.
@@ -34,7 +41,7 @@ struct Multipliers {
 
  private:
   // Every constraint compute() found with a wrong sign, and by how much (its |y| on the wrong
-  // side); order_ indexes them for the partial sort.
+  // side times drop_scale); order_ indexes them for the partial sort.
   Eigen::VectorXi wrong_ids_, order_;
   VectorX wrongness_;
   int num_wrong_ = 0;
