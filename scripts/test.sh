@@ -45,11 +45,17 @@ check_install build-shared
 stage "Sanitizer tree (clang, ASan + UBSan): tests and fuzz targets"
 bash scripts/configure-sanitizer-tree.sh build-sanitize
 cmake --build build-sanitize -j "$jobs"
-# MpcRealtime.* replay whole closed loops against the dense solver (≈ 150 s each under ASan):
-# they check numbers, which the Release run above does; the Python study tests (label slow) do
-# not touch C++. The sanitizer run keeps every other test, its long loops shortened.
+# Left to the Release run above, which checks their numbers: MpcRealtime.* replay whole closed
+# loops against the dense solver (≈ 150 s each under ASan); the Python study tests (label slow)
+# do not touch C++; and CLI tests that repeat, through the tool, code the sanitizer run covers
+# elsewhere (50–80 s each under ASan): the campaign's shards, SIGKILL + --resume, a row against
+# its single run and --jobs 1 (the thread pool (--jobs 2), mpirun and the results store keep
+# their sanitized tests), the whole-run QP dump (the dump replay keeps its own) and the Python
+# study reading the CLI's outputs. The sanitizer run keeps every other test, long loops shortened.
+sanitizer_skips='^MpcRealtime\.|^CliCampaign\.(TwoShardsTogether|SigkillThenResume|ARowEqualsTheSingleRun|JobsOneGivesEveryRun)'
+sanitizer_skips+='|^QpDump\.DumpedProblemsAreCanonical|^CliCompareEndToEnd\.ThePythonStudyReads'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E '^MpcRealtime\.'
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E "$sanitizer_skips"
 
 stage "Fuzzing the YAML loaders (the sanitizer tree's fuzz targets)"
 FUZZ_BUILD=build-sanitize bash scripts/fuzz.sh

@@ -119,10 +119,10 @@ class MpcController final : public Controller {
   //! The constant external wrench d on the platform that the prediction assumes from the next
   //! step on (world frame, N and N·m at the reference point, the sign of sim disturbances:
   //! M·ẍ + C·ẋ = W·τ + g + d): every stage gets + Bd_k·d, and with `tension_reference: static`
-  //! the reference tensions hold it too (W·τ_ref = −(g + d)). Zero after construction (the paper's MPC);
-  //! kept by reset(). A known load (feedforward) sets it; with offset_free every step() sets it
-  //! to the observer's estimate (so the value last used is what this returns).
-  //! Throws cdpr::ArgumentError for non-finite values.
+  //! the reference tensions hold it too (W·τ_ref = −(g + d)). Zero after construction (the paper's
+  //! MPC); kept by reset(). A known load (feedforward) sets it; with offset_free every step() sets
+  //! it to the observer's estimate (so the value last used is what this returns). Throws
+  //! cdpr::ArgumentError for non-finite values.
   void set_disturbance_wrench(const Vector6& wrench);
   const Vector6& disturbance_wrench() const;
 
