@@ -4,31 +4,11 @@
 Exit status 0 on success, 1 with a one-line message on stderr for a bad input or any failure.
 """
 
-import os
 import sys
 
+from cdpr_figures_cli import figures_main
 
-def main(argv):
-    if len(argv) != 1 or argv[0].startswith("-"):
-        print("cdpr_workspace: usage: python3 -m cdpr_workspace DIR", file=sys.stderr)
-        return 1
-    from . import WorkspaceInputError, run
-
-    try:
-        written = run(argv[0])
-    except WorkspaceInputError as error:
-        print(f"cdpr_workspace: {error}", file=sys.stderr)
-        return 1
-    except Exception as error:  # one line, whatever went wrong
-        if os.environ.get("CDPR_WORKSPACE_DEBUG"):
-            raise
-        message = " ".join(str(error).split()) or error.__class__.__name__
-        print(f"cdpr_workspace: internal error ({error.__class__.__name__}): {message}", file=sys.stderr)
-        return 1
-    for name in written:
-        print(f"figure: {os.path.join(argv[0], name)}.png")
-    return 0
-
+from . import WorkspaceInputError, run
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(figures_main("cdpr_workspace", run, WorkspaceInputError, sys.argv[1:]))

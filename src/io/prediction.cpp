@@ -11,6 +11,7 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/results.hpp"
+#include "number_text.hpp"
 
 namespace cdpr::io {
 namespace fs = std::filesystem;
@@ -58,16 +59,6 @@ PredictionRun run_prediction(const Scenario& scenario, const PredictionOptions& 
   return out;
 }
 
-namespace {
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
-
-}  // namespace
-
 std::string prediction_csv(const sim::PredictionErrorRecord& errors) {
   std::string out = "t,model,stage,e_trans,e_rot\n";
   out.reserve(out.size() +
@@ -75,15 +66,15 @@ std::string prediction_csv(const sim::PredictionErrorRecord& errors) {
   for (const sim::PredictionSample& s : errors.samples) {
     for (const auto& [name, e] : {std::pair{"lti", &s.lti}, std::pair{"ltv", &s.ltv}}) {
       for (Eigen::Index k = 0; k < e->translation.size(); ++k) {
-        append_number(out, s.t);
+        detail::append_shortest(out, s.t);
         out += ',';
         out += name;
         out += ',';
         out += std::to_string(k + 1);
         out += ',';
-        append_number(out, e->translation[k]);
+        detail::append_shortest(out, e->translation[k]);
         out += ',';
-        append_number(out, e->rotation[k]);
+        detail::append_shortest(out, e->rotation[k]);
         out += '\n';
       }
     }
@@ -94,15 +85,15 @@ std::string prediction_csv(const sim::PredictionErrorRecord& errors) {
 std::string prediction_samples_csv(const sim::PredictionErrorRecord& errors) {
   std::string out = "t,x,y,z,roll,pitch,yaw,speed_ref,speed,angular_speed_ref,angular_speed\n";
   for (const sim::PredictionSample& s : errors.samples) {
-    append_number(out, s.t);
+    detail::append_shortest(out, s.t);
     for (int i = 0; i < 6; ++i) {
       out += ',';
-      append_number(out, s.pose[i]);
+      detail::append_shortest(out, s.pose[i]);
     }
     for (double v : {s.reference_speed, s.platform_speed, s.reference_angular_speed,
                      s.platform_angular_speed}) {
       out += ',';
-      append_number(out, v);
+      detail::append_shortest(out, v);
     }
     out += '\n';
   }

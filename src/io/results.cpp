@@ -10,6 +10,7 @@
 #include <random>
 
 #include "cdpr/core/error.hpp"
+#include "number_text.hpp"
 
 namespace cdpr::io {
 namespace fs = std::filesystem;
@@ -37,16 +38,6 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
   }
 }
 
-namespace {
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
-
-}  // namespace
-
 std::string timeseries_csv(const sim::Record& record) {
   const int m = record.num_cables;
   std::string out;
@@ -60,24 +51,25 @@ std::string timeseries_csv(const sim::Record& record) {
     for (int i = 1; i <= m; ++i) out += ",cable_tension_" + std::to_string(i);
   out += '\n';
   for (std::size_t k = 0; k < record.size(); ++k) {
-    append_number(out, record.time[k]);
-    for (int j = 0; j < 6; ++j) out += ',', append_number(out, record.pose[k][j]);
-    for (int j = 0; j < 6; ++j) out += ',', append_number(out, record.pose_ref[k][j]);
-    out += ',', append_number(out, record.error_translation[k]);
-    out += ',', append_number(out, record.error_rotation[k]);
-    for (int i = 0; i < m; ++i) out += ',', append_number(out, record.tensions[k][i]);
+    detail::append_shortest(out, record.time[k]);
+    for (int j = 0; j < 6; ++j) out += ',', detail::append_shortest(out, record.pose[k][j]);
+    for (int j = 0; j < 6; ++j) out += ',', detail::append_shortest(out, record.pose_ref[k][j]);
+    out += ',', detail::append_shortest(out, record.error_translation[k]);
+    out += ',', detail::append_shortest(out, record.error_rotation[k]);
+    for (int i = 0; i < m; ++i) out += ',', detail::append_shortest(out, record.tensions[k][i]);
     const control::ControlDiagnostics& d = record.diagnostics[k];
     out += ',';
     out += tension::to_string(d.tension_case);
-    out += ',', append_number(out, d.wrench_error_norm);
+    out += ',', detail::append_shortest(out, d.wrench_error_norm);
     out += ',';
     out += qp::to_string(d.qp_status);
     out += ',' + std::to_string(d.qp_iterations);
-    out += ',', append_number(out, d.kkt_residual);
+    out += ',', detail::append_shortest(out, d.kkt_residual);
     out += d.clipped ? ",1" : ",0";
-    out += ',', append_number(out, record.control_time_us[k]);
+    out += ',', detail::append_shortest(out, record.control_time_us[k]);
     if (cable_tensions)
-      for (int i = 0; i < m; ++i) out += ',', append_number(out, record.cable_tensions[k][i]);
+      for (int i = 0; i < m; ++i)
+        out += ',', detail::append_shortest(out, record.cable_tensions[k][i]);
     out += '\n';
   }
   return out;

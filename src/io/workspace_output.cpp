@@ -9,16 +9,11 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/results.hpp"
+#include "number_text.hpp"
 
 namespace cdpr::io {
 namespace fs = std::filesystem;
 namespace {
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
 
 //! Feasible poses × the volume of one position cell (m³): the contract's feasible × S³.
 double feasible_volume(const analysis::WorkspaceResult& result) {
@@ -55,13 +50,13 @@ std::string workspace_csv(const analysis::WorkspaceResult& result) {
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const PoseVector x = result.grid.pose(static_cast<long long>(i));
     const analysis::WorkspacePoint& p = result.points[i];
-    for (int k = 0; k < 6; ++k) append_number(out, x[k]), out += ',';
+    for (int k = 0; k < 6; ++k) detail::append_shortest(out, x[k]), out += ',';
     out += p.feasible ? "1," : "0,";
-    append_number(out, p.capacity_margin);
+    detail::append_shortest(out, p.capacity_margin);
     out += ',';
-    append_number(out, p.min_static_tension);
+    detail::append_shortest(out, p.min_static_tension);
     out += ',';
-    append_number(out, p.max_static_tension);
+    detail::append_shortest(out, p.max_static_tension);
     out += '\n';
   }
   return out;
