@@ -1,5 +1,7 @@
+#include <charconv>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 #include "cdpr/campaign/campaign_run.hpp"
 #include "cdpr/core/error.hpp"
@@ -10,11 +12,24 @@ namespace cdpr::cli {
 
 namespace {
 
-void parse_shard(const std::string& text, campaign::CampaignOptions& options) {
-  unsigned long i = 0, k = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lu/%lu%c", &i, &k, &tail) != 2 || k < 1 || i < 1 || i > k)
+// Digits only: sscanf's %lu would take "-1" as 2^64 - 1 (and " +2" as 2).
+std::size_t shard_number(std::string_view digits, const std::string& text) {
+  std::size_t n = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+  if (digits.empty() || digits.front() < '0' || digits.front() > '9' || ec != std::errc() ||
+      end != digits.data() + digits.size())
     throw InputError("--shard", text, "I/K with 1 <= I <= K (e.g. 2/4)");
+  return n;
+}
+
+void parse_shard(const std::string& text, campaign::CampaignOptions& options) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos)
+    throw InputError("--shard", text, "I/K with 1 <= I <= K (e.g. 2/4)");
+  const std::string_view all(text);
+  const std::size_t i = shard_number(all.substr(0, slash), text);
+  const std::size_t k = shard_number(all.substr(slash + 1), text);
+  if (k < 1 || i < 1 || i > k) throw InputError("--shard", text, "I/K with 1 <= I <= K (e.g. 2/4)");
   options.shard_index = i;
   options.shard_count = k;
 }
@@ -41,6 +56,9 @@ int run_campaign(const CampaignArgs& args) {
   options.jobs = args.jobs;
   options.resume = args.resume;
   if (!args.shard.empty()) parse_shard(args.shard, options);
+  options.on_warning = [](const std::string& line) {
+    std::fprintf(stderr, "cdpr: warning: %s\n", line.c_str());
+  };
   if (!args.quiet) {
     // One line a second at most (and the last), so a long campaign does not flood the log.
     options.on_progress = [last = -1.0](const campaign::CampaignProgress& p) mutable {
@@ -51,7 +69,7 @@ int run_campaign(const CampaignArgs& args) {
     };
   }
   const campaign::CampaignOutcome outcome = campaign::run_campaign(campaign, options);
-  if (!outcome.writer) return kExitOk;
+  if (!outcome.writer) return outcome.worker_exit_code;  // rank 0 printed why
   if (!args.quiet)
     std::fprintf(
         stderr,

@@ -78,7 +78,8 @@ CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions
   std::unique_ptr<Recorder> recorder;
   // Opens DIR (rank 0 / the only process) and lists what this session must run.
   auto open_store = [&] {
-    store = std::make_unique<ResultsStore>(options.out_dir, campaign, options.resume);
+    store = std::make_unique<ResultsStore>(options.out_dir, campaign, options.resume,
+                                           options.on_warning);
     // An earlier session's summary must not pass for this one's if the figures fail this time.
     std::error_code ignored;
     for (const char* stale : {"summary.md", "campaign_distributions.png", "campaign_versus.png"})
@@ -101,6 +102,7 @@ CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions
     const mpi::MpiOutcome m = mpi::run(campaign, sinks);
     outcome.ranks = m.size;
     outcome.writer = m.rank == 0;
+    outcome.worker_exit_code = m.refusal_exit_code;
   } else {
     RunQueue queue(open_store());
     int jobs = options.jobs > 0
@@ -125,6 +127,7 @@ CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions
     for (std::thread& th : threads) th.join();
     if (error) std::rethrow_exception(error);
   }
+  if (store) store->finish();
   if (recorder) {
     outcome.runs = recorder->session();
     outcome.failed = recorder->failed();

@@ -10,9 +10,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "cdpr/campaign/run_queue.hpp"
 #endif
@@ -90,8 +92,9 @@ void work(const io::Campaign& campaign, int rank) {
 
 // Rank 0: a thread runs runs from the same queue the remote ranks draw from; the main thread
 // answers requests (the only thread calling MPI).
-void manage(const io::Campaign& campaign, const Sinks& sinks, int size) {
-  RunQueue queue(sinks.pending());
+void manage(const io::Campaign& campaign, const Sinks& sinks, int size,
+            std::vector<std::size_t> pending) {
+  RunQueue queue(std::move(pending));
   std::mutex store_mutex;
   std::exception_ptr local_error;
   std::thread local([&] {
@@ -143,9 +146,32 @@ MpiOutcome run(const io::Campaign& campaign, const Sinks& sinks) {
   MpiOutcome outcome;
   MPI_Comm_rank(MPI_COMM_WORLD, &outcome.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &outcome.size);
+  // Rank 0 opens DIR before any run; its refusal reaches every rank, so that all of them (and
+  // mpirun) exit with its code instead of an MPI_Abort's 1.
+  std::vector<std::size_t> pending;
+  std::exception_ptr refusal;
+  int code = 0;
+  if (outcome.rank == 0) {
+    try {
+      pending = sinks.pending();
+    } catch (const InputError&) {
+      code = 2;
+      refusal = std::current_exception();
+    } catch (...) {
+      code = 1;
+      refusal = std::current_exception();
+    }
+  }
+  check(MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  if (code != 0) {
+    MPI_Finalize();
+    if (refusal) std::rethrow_exception(refusal);
+    outcome.refusal_exit_code = code;
+    return outcome;
+  }
   try {
     if (outcome.rank == 0)
-      manage(campaign, sinks, outcome.size);
+      manage(campaign, sinks, outcome.size, std::move(pending));
     else
       work(campaign, outcome.rank);
   } catch (const std::exception& e) {

@@ -244,25 +244,98 @@ std::string Campaign::variant_scenario_yaml(std::size_t run, bool standalone) co
     const std::string problem = set_path(tree, vary[i].path, value_node(vary[i], spec, i));
     if (!problem.empty())
       throw InputError(child_path("vary", vary[i].path), vary[i].path,
-                       "a path into the scenario (" + problem + ")", path);
+                       "a path into the scenario (" + problem + ")", path, vary[i].line);
   }
   if (tree["plant"].IsMap() && !seed_varied) {
     DrawStream s(seed, spec.sample, kPlantSeedStream);
     tree["plant"]["seed"] = static_cast<long long>(s.next() >> 2);
   }
   if (standalone) {
+    // Every key that names a file (the scenario loader resolves each against the scenario's
+    // folder): written elsewhere, the text must not depend on it.
     const auto absolute = [&](YAML::Node n) {
-      if (n.IsScalar() && fs::path(n.Scalar()).is_relative())
+      if (n.IsScalar() && !n.Scalar().empty() && fs::path(n.Scalar()).is_relative())
         n = (fs::absolute(fs::path(base->dir) / n.Scalar())).lexically_normal().string();
     };
     absolute(tree["robot"]);
-    if (tree["plant"].IsMap() && tree["plant"]["robot"].IsDefined())
-      absolute(tree["plant"]["robot"]);
+    for (const auto& [block, key] : {std::pair{"plant", "robot"}, std::pair{"trajectory", "csv"}})
+      if (tree[block].IsMap() && tree[block][key].IsDefined()) absolute(tree[block][key]);
   }
   YAML::Emitter e;
   e.SetDoublePrecision(17);
   e << tree;
   return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+
+// "disturbances.0.wrench" as the scenario loader names the field: "disturbances[0].wrench".
+std::string field_of_path(const std::string& path) {
+  std::string field;
+  for (const std::string& part : split_path(path))
+    field = is_index(part) ? index_path(field, std::stoul(part)) : child_path(field, part);
+  return field;
+}
+
+// The line of the vary rule a variant's error is about (its field is the rule's path or inside
+// it), else -1.
+int line_of_rule_for(const std::vector<VaryRule>& vary, const std::string& field) {
+  for (const VaryRule& rule : vary) {
+    const std::string f = field_of_path(rule.path);
+    if (field == f || (field.size() > f.size() && field.compare(0, f.size(), f) == 0 &&
+                       (field[f.size()] == '.' || field[f.size()] == '[')))
+      return rule.line;
+  }
+  return -1;
+}
+
+// a · b, saturating at kMaxCampaignRuns + 1 (so a grid of many lists cannot overflow).
+std::size_t capped_product(std::size_t a, std::size_t b) {
+  if (a != 0 && b > (kMaxCampaignRuns + 1) / a) return kMaxCampaignRuns + 1;
+  return std::min(a * b, kMaxCampaignRuns + 1);
+}
+
+void add_referenced(std::vector<std::string>& files, const Scenario& s) {
+  for (const std::string& f : {s.robot_path, s.plant_robot_path, s.trajectory_csv})
+    if (!f.empty()) files.push_back(fs::absolute(f).lexically_normal().string());
+}
+
+const char* kind_name(VaryKind kind) {
+  switch (kind) {
+    case VaryKind::values:
+      return "values";
+    case VaryKind::uniform:
+      return "uniform";
+    case VaryKind::normal:
+      return "normal";
+    case VaryKind::choice:
+      return "choice";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string Campaign::identity() const {
+  // One item per line, lengths before free text: no two different campaigns print alike.
+  std::string out = "cdpr campaign identity 1\ncontrollers";
+  for (const std::string& c : controllers) out += " " + c;
+  out += "\nseed " + std::to_string(seed) + "\nsamples " + std::to_string(samples) + "\n";
+  for (const VaryRule& r : vary) {
+    out += "vary " + std::to_string(r.path.size()) + " " + r.path + " " + kind_name(r.kind);
+    if (r.kind == VaryKind::uniform || r.kind == VaryKind::normal)
+      out += " " + shortest_number(r.a) + " " + shortest_number(r.b);
+    for (const std::string& o : r.options_yaml) out += " " + std::to_string(o.size()) + " " + o;
+    out += "\n";
+  }
+  const std::string tree = YAML::Dump(base->scenario);
+  out += "scenario " + std::to_string(tree.size()) + "\n" + tree + "\n";
+  // By content, not path: the same files reached from another folder are the same campaign.
+  std::vector<std::string> contents;
+  for (const std::string& f : referenced_files) contents.push_back(read_text_file(f, "file"));
+  std::sort(contents.begin(), contents.end());
+  for (const std::string& c : contents) out += "file " + std::to_string(c.size()) + "\n" + c + "\n";
+  return out;
 }
 
 Campaign load_campaign(const std::string& file) {
@@ -276,7 +349,11 @@ Campaign load_campaign(const std::string& file) {
     const fs::path dir = fs::path(file).parent_path();
     const fs::path sp = fs::path(read_string(scen, "scenario", file));
     c.scenario_path = (sp.is_absolute() ? sp : dir / sp).lexically_normal().string();
+    if (std::error_code ec; !fs::is_regular_file(c.scenario_path, ec))
+      fail(scen, "scenario", describe(scen) + " (" + c.scenario_path + ", no such file)",
+           "an existing scenario file (YAML), relative to the campaign file", file);
     const Scenario base_scenario = load_scenario(c.scenario_path);
+    add_referenced(c.referenced_files, base_scenario);
     const std::vector<std::string> configured = base_scenario.controller_names();
     if (const YAML::Node n = optional(root, "controllers"); n.IsDefined()) {
       if (!n.IsSequence() || n.size() == 0)
@@ -309,22 +386,38 @@ Campaign load_campaign(const std::string& file) {
     c.seed = static_cast<std::uint64_t>(sv);
     if (const YAML::Node n = optional(root, "samples"); n.IsDefined()) {
       const long long s = read_integer(n, "samples", file);
-      if (s < 1 || s > 100000000) fail(n, "samples", "an integer in 1 .. 1e8", file);
+      if (s < 1 || s > static_cast<long long>(kMaxCampaignRuns))
+        fail(n, "samples", "an integer in 1 .. 1e7", file);
       c.samples = static_cast<std::size_t>(s);
+      // Before anything is sized by it: a campaign too big for one folder fails now, not with
+      // std::bad_alloc after a while.
+      if (capped_product(c.samples, c.controllers.size()) > kMaxCampaignRuns)
+        fail(n, "samples",
+             std::to_string(s) + " (x " + std::to_string(c.controllers.size()) +
+                 " controllers: more than 1e7 runs)",
+             "at most 1e7 runs in one campaign (split it into campaign files with other seeds)",
+             file);
     }
     if (const YAML::Node n = optional(root, "vary"); n.IsDefined()) {
       require_map(n, "vary", file);
+      std::size_t runs = c.samples * c.controllers.size();
       for (const auto& kv : n) {
         const std::string p = kv.first.as<std::string>();
-        c.vary.push_back(read_rule(p, kv.second, file));
+        VaryRule rule = read_rule(p, kv.second, file);
+        rule.line = line_of(kv.first);
+        if (rule.kind == VaryKind::values) runs = capped_product(runs, rule.options_yaml.size());
+        if (runs > kMaxCampaignRuns)
+          fail(kv.first, child_path("vary", p),
+               "a grid of more than 1e7 runs (x " + std::to_string(c.samples) + " samples x " +
+                   std::to_string(c.controllers.size()) + " controllers)",
+               "at most 1e7 runs in one campaign (split it into campaign files)", file);
+        c.vary.push_back(std::move(rule));
       }
     }
     auto tree = std::make_shared<Campaign::Tree>();
     tree->scenario = parse_document(read_text_file(c.scenario_path), c.scenario_path);
     tree->dir = fs::path(c.scenario_path).parent_path().string();
     c.base = std::move(tree);
-    if (c.run_count() > 1000000000ULL)
-      throw InputError("vary", std::to_string(c.run_count()) + " runs", "at most 1e9 runs", file);
     // Every grid point (first sample) must give a valid scenario for every controller: a
     // campaign with a typo in a path fails now, not after hours.
     const std::size_t nc = c.controllers.size();
@@ -335,17 +428,24 @@ Campaign load_campaign(const std::string& file) {
       try {
         const Scenario s = parse_scenario(c.variant_scenario_yaml(run), name, c.scenario_dir());
         for (const std::string& ctrl : c.controllers) (void)make_controller(s, ctrl);
+        add_referenced(c.referenced_files, s);
       } catch (const InputError& e) {
         // Located in the campaign: the variant's text has no lines a user could look up.
         std::string values;
         for (std::size_t i = 0; i < c.vary.size(); ++i)
           values += (values.empty() ? "" : ", ") + c.vary[i].path + " = " + spec.values[i];
+        // The variant's own lines mean nothing to a user: point at the vary rule instead.
+        int line = e.file() == file ? e.line() : line_of_rule_for(c.vary, e.field());
+        if (line < 0) line = line_of(optional(root, "vary"));
         throw InputError(e.field(), e.value(),
                          e.expected() + " (in the scenario of run " + std::to_string(run) +
                              (values.empty() ? "" : ": " + values) + ")",
-                         file);
+                         file, line);
       }
     }
+    std::sort(c.referenced_files.begin(), c.referenced_files.end());
+    c.referenced_files.erase(std::unique(c.referenced_files.begin(), c.referenced_files.end()),
+                             c.referenced_files.end());
     return 0;
   });
   return c;

@@ -1,18 +1,23 @@
 // `cdpr campaign` end to end: the same runs.csv rows under --jobs 1, --jobs 2, mpirun -n 2 and two
 // shards; a row equals the single run of its variant; SIGKILL + --resume loses and repeats nothing.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "support/paths.hpp"
@@ -31,9 +36,12 @@ std::string campaign_file() {
   return cdpr::test::source_dir() + "/tests/campaign/data/tiny_campaign.yaml";
 }
 
+fs::path scratch_root() {
+  return fs::temp_directory_path() / ("cdpr_campaign_" + std::to_string(::getpid()));
+}
+
 fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("cdpr_campaign_" + std::to_string(::getpid())) / name;
+  const fs::path d = scratch_root() / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
@@ -44,9 +52,10 @@ int shell(const std::string& cmd) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-int campaign(const fs::path& out, const std::string& extra, const std::string& prefix = "") {
-  return shell(prefix + "'" + CDPR_CLI_PATH + "' campaign '" + campaign_file() + "' --out '" +
-               out.string() + "' --quiet --no-figures " + extra + " 2>'" + out.string() + ".err'");
+int campaign(const fs::path& out, const std::string& extra, const std::string& prefix = "",
+             const std::string& file = campaign_file()) {
+  return shell(prefix + "'" + CDPR_CLI_PATH + "' campaign '" + file + "' --out '" + out.string() +
+               "' --quiet --no-figures " + extra + " 2>'" + out.string() + ".err'");
 }
 
 std::vector<std::string> lines(const std::string& text) {
@@ -209,6 +218,161 @@ TEST(CliCampaign, SigkillThenResumeLosesAndRepeatsNothing) {
     if (row.find(",completed,") != std::string::npos) {
       EXPECT_EQ(rerun.count(run), 0u) << run;
     }
+  }
+}
+
+// The tiny campaign written elsewhere, with `edit` applied to its text ("seed: 7" -> "seed: 8").
+std::string edited_campaign(const std::string& name, const std::string& from,
+                            const std::string& to) {
+  std::string text = slurp(campaign_file());
+  const std::string scenario = cdpr::test::source_dir() + "/tests/campaign/data/tiny_scenario.yaml";
+  text.replace(text.find("tiny_scenario.yaml"), 18, scenario);
+  if (!from.empty()) text.replace(text.find(from), from.size(), to);
+  const fs::path path = scratch(name + ".yaml");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+fs::path copy_of_reference(const std::string& name) {
+  (void)reference();
+  const fs::path out = scratch(name);
+  fs::copy(scratch_root() / "jobs1", out, fs::copy_options::recursive);
+  return out;
+}
+
+TEST(CliCampaign, ResumeRefusesTheFolderOfAnotherCampaignAndKeepsItsRows) {
+  for (const auto& [from, to, says] : {std::tuple{"seed: 7", "seed: 8", "seed: 7 there, 8 here"},
+                                       std::tuple{"samples: 3", "samples: 4", "samples: 3 there"},
+                                       std::tuple{"[0.2, 0.4]", "[0.2, 0.5]", "another base"}}) {
+    const fs::path out = copy_of_reference("other_campaign");
+    const std::string before = slurp(out / "runs.csv");
+    EXPECT_EQ(campaign(out, "--resume", "", edited_campaign("edited", from, to)), 2) << to;
+    const std::string err = slurp(out.string() + ".err");
+    EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+    EXPECT_NE(err.find(says), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_EQ(slurp(out / "runs.csv"), before);  // untouched
+  }
+  // The same campaign from another file and folder (its scenario named by an absolute path) is
+  // the same campaign: nothing to run.
+  const fs::path out = copy_of_reference("same_campaign");
+  const std::string timing = slurp(out / "timing.csv");
+  EXPECT_EQ(campaign(out, "--resume", "", edited_campaign("moved", "", "")), 0)
+      << slurp(out.string() + ".err");
+  EXPECT_EQ(slurp(out / "timing.csv"), timing);
+  EXPECT_EQ(rows_of(out / "runs.csv").by_run, reference().by_run);
+}
+
+TEST(CliCampaign, ResumeRefusesRowsThatNoManifestVouchesFor) {
+  const fs::path out = copy_of_reference("no_manifest");
+  fs::remove(out / "campaign_manifest.txt");
+  EXPECT_EQ(campaign(out, "--resume"), 2);
+  EXPECT_NE(slurp(out.string() + ".err").find("campaign_manifest.txt"), std::string::npos);
+}
+
+// Holds DIR/campaign.lock as a running campaign does (no race: the lock is taken before).
+class HeldLock {
+ public:
+  explicit HeldLock(const fs::path& dir) {
+    fs::create_directories(dir);
+    fd_ = ::open((dir / "campaign.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    locked_ = fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+  ~HeldLock() { ::close(fd_); }
+  bool locked() const { return locked_; }
+
+ private:
+  int fd_ = -1;
+  bool locked_ = false;
+};
+
+TEST(CliCampaign, ASecondCampaignOnAFolderInUseRefusesAndTouchesNothing) {
+  for (const std::string resume : {"", "--resume"}) {
+    const fs::path out = copy_of_reference("locked");
+    const std::string before = slurp(out / "runs.csv");
+    const HeldLock lock(out);
+    ASSERT_TRUE(lock.locked());
+    EXPECT_EQ(campaign(out, "--jobs 1 " + resume), 2);
+    const std::string err = slurp(out.string() + ".err");
+    EXPECT_NE(err.find("campaign.lock"), std::string::npos) << err;
+    EXPECT_EQ(slurp(out / "runs.csv"), before);
+  }
+}
+
+TEST(CliCampaign, RefusalsUnderMpirunExitTwoOnEveryRank) {
+#ifndef CDPR_MPIEXEC
+  GTEST_SKIP() << "cdpr built without MPI";
+#else
+  const std::string mpirun = std::string("ASAN_OPTIONS=detect_leaks=0 '") + CDPR_MPIEXEC + "' " +
+                             (::geteuid() == 0 ? "--allow-run-as-root " : "") +
+                             "--oversubscribe -n 2 ";
+  const fs::path out = copy_of_reference("mpi_refusals");
+  const std::string before = slurp(out / "runs.csv");
+  EXPECT_EQ(campaign(out, "--resume", mpirun, edited_campaign("mpi_seed", "seed: 7", "seed: 8")),
+            2);
+  EXPECT_NE(slurp(out.string() + ".err").find("seed: 7 there"), std::string::npos);
+  {
+    const HeldLock lock(out);
+    ASSERT_TRUE(lock.locked());
+    EXPECT_EQ(campaign(out, "", mpirun), 2);
+    EXPECT_NE(slurp(out.string() + ".err").find("campaign.lock"), std::string::npos);
+  }
+  EXPECT_EQ(slurp(out / "runs.csv"), before);
+#endif
+}
+
+TEST(CliCampaign, AfterASessionRowsAreInRunOrder) {
+  // A folder whose rows came in another order (as threads and ranks finish them), three runs
+  // missing: --resume adds them and leaves every row in run order, the file of a --jobs 1 run.
+  const fs::path out = copy_of_reference("unordered");
+  std::vector<std::string> ls = lines(slurp(out / "runs.csv"));
+  std::reverse(ls.begin() + 1, ls.end());
+  ls.erase(ls.begin() + 1, ls.begin() + 4);  // runs 11, 10, 9
+  {
+    std::ofstream f(out / "runs.csv", std::ios::trunc);
+    for (const std::string& l : ls) f << l << "\n";
+  }
+  ASSERT_EQ(campaign(out, "--jobs 2 --resume"), 0) << slurp(out.string() + ".err");
+  EXPECT_EQ(slurp(out / "runs.csv"), slurp(scratch_root() / "jobs1" / "runs.csv"));
+}
+
+TEST(CliCampaign, ARunsScenarioNamesEveryFileByItsAbsolutePath) {
+  // A scenario with a recorded trajectory beside it (relative path): the --run K scenario.yaml
+  // written elsewhere must still find it, from any working folder.
+  const fs::path dir = scratch("csv_campaign");
+  fs::create_directories(dir);
+  std::ofstream(dir / "path.csv") << "t,x,y,z,roll,pitch,yaw\n0,0,0,3,0,0,0\n"
+                                     "0.5,0.01,0,3,0,0,0\n1.0,0.02,0,3,0,0,0\n";
+  std::string scenario =
+      slurp(cdpr::test::source_dir() + "/tests/campaign/data/tiny_scenario.yaml");
+  scenario.replace(scenario.find("../../../robots/cogiro.yaml"), 27,
+                   cdpr::test::source_dir() + "/robots/cogiro.yaml");
+  const std::size_t start = scenario.find("  start:"), hold = scenario.find("  max_velocity:");
+  scenario.replace(start, hold - start, "  csv: path.csv\n");
+  std::ofstream(dir / "scenario.yaml") << scenario;
+  std::ofstream(dir / "campaign.yaml")
+      << "scenario: scenario.yaml\ncontrollers: [pid_plus]\nseed: 1\nsamples: 2\n";
+  const fs::path out = scratch("csv_run1");
+  ASSERT_EQ(campaign(out, "--run 1", "", (dir / "campaign.yaml").string()), 0)
+      << slurp(out.string() + ".err");
+  const fs::path elsewhere = scratch("csv_elsewhere");
+  fs::create_directories(elsewhere);
+  EXPECT_EQ(shell("cd '" + elsewhere.string() + "' && '" + CDPR_CLI_PATH + "' simulate '" +
+                  (out / "scenario.yaml").string() +
+                  "' --controller pid_plus --quiet --no-replay --out sim 2>'" + elsewhere.string() +
+                  ".err'"),
+            0)
+      << slurp(elsewhere.string() + ".err");
+  EXPECT_EQ(nlohmann::json::parse(slurp(elsewhere / "sim" / "metrics.json"))["max_tension"],
+            nlohmann::json::parse(slurp(out / "metrics.json"))["max_tension"]);
+}
+
+TEST(CliCampaign, AShardIsIOfKInDigits) {
+  for (const std::string shard : {"1/-1", "0/2", "1/0", "3/2", "+1/2", "1/2x", "1/", "/2", "1"}) {
+    const fs::path out = scratch("bad_shard");
+    EXPECT_EQ(campaign(out, "--shard '" + shard + "'"), 2) << shard;
+    EXPECT_NE(slurp(out.string() + ".err").find("--shard"), std::string::npos) << shard;
+    EXPECT_FALSE(fs::exists(out)) << shard;
   }
 }
 

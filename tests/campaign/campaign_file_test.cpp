@@ -2,12 +2,14 @@
 #include "cdpr/io/campaign_file.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/scenario_file.hpp"
@@ -126,7 +128,17 @@ TEST(CampaignFile, BadFilesGiveOneLineNamingTheFieldAndTheExpectation) {
       {"seed: 1\nsurprise: 2\n", "surprise", "one of"},
       {"seed: -1\n", "seed", ">= 0"},
       {"samples: 3\n", "seed", "integer"},
-      {"seed: 1\nsamples: 0\n", "samples", "1 .. 1e8"},
+      {"seed: 1\nsamples: 0\n", "samples", "1 .. 1e7"},
+      // Too big for one folder: refused before any run list is built (not std::bad_alloc).
+      {"seed: 1\nsamples: 100000000\n", "samples", "1 .. 1e7"},
+      {"seed: 1\nsamples: 6000000\n", "samples", "at most 1e7 runs"},  // x 2 controllers
+      {"seed: 1\nsamples: 1000\nvary:\n  trajectory.max_velocity: {values: [0.1, 0.2]}\n"
+       "  trajectory.hold: {values: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]}\n"
+       "  trajectory.max_jerk: {values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,"
+       " 17, 18, 19, 20, 21, 22, 23, 24, 25, 26]}\n"
+       "  trajectory.max_acceleration: {values: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9,"
+       " 1.0]}\n",
+       "vary.trajectory.max_acceleration", "at most 1e7 runs"},
       {"seed: 1\ncontrollers: [pid_plus, lqr]\n", "controllers[1]", "configures"},
       {"seed: 1\nvary:\n  plant.perturb.mass_scale: {uniform: [1.2, 0.8]}\n",
        "vary.plant.perturb.mass_scale.uniform", "low <= high"},
@@ -152,6 +164,84 @@ TEST(CampaignFile, BadFilesGiveOneLineNamingTheFieldAndTheExpectation) {
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   }
+}
+
+TEST(CampaignFile, ErrorsAboutAVaryPathOrTheScenarioPathGiveTheirLineInTheCampaignFile) {
+  // Line 1 is "scenario: tiny_scenario.yaml" (CampaignText), the body starts at line 2.
+  const std::vector<std::tuple<std::string, int, std::string>> cases = {
+      {"seed: 1\nvary:\n  trajectory.max_velocityy: {values: [0.2]}\n", 4,
+       "trajectory.max_velocityy"},
+      {"seed: 1\nvary:\n  plant.delay_steps: {values: [0]}\n  trajectory.max_velocity: "
+       "{values: [-1.0]}\n",
+       5, "trajectory.max_velocity"},
+      {"seed: 1\nvary:\n  trajectory.max_velocity: {values: [0.2]}\n"
+       "  disturbances.0.wrench: {values: [[1, 2, 3]]}\n",
+       5, "disturbances[0].wrench"},
+      {"seed: 1\nvary:\n  trajectory.max_velocity: {values: [0.2]}\n"
+       "  disturbances.4.wrench: {values: [[1, 2, 3, 4, 5, 6]]}\n",
+       5, "vary.disturbances.4.wrench"},
+  };
+  for (const auto& [body, line, field] : cases) {
+    const CampaignText file(body);
+    try {
+      (void)load_campaign(file.path());
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(file.path() + ":" + std::to_string(line) + ": " + field + ": ", 0), 0u)
+          << what;
+    }
+  }
+  // A misspelled scenario path: the campaign's line 1, not the missing file's name alone.
+  const fs::path missing =
+      fs::temp_directory_path() / ("cdpr-campaign-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(missing) << "# a campaign\nscenario: tiny_scenari.yaml\nseed: 1\n";
+  try {
+    (void)load_campaign(missing.string());
+    ADD_FAILURE() << "accepted a missing scenario";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(missing.string() + ":2: scenario: got tiny_scenari.yaml", 0), 0u) << what;
+    EXPECT_NE(what.find("no such file"), std::string::npos) << what;
+  }
+  fs::remove(missing);
+}
+
+TEST(CampaignFile, TheIdentityChangesWithWhatChangesTheRunsAndOnlyWithThat) {
+  // A campaign, its scenario and its robot in a folder of their own.
+  const fs::path dir = fs::temp_directory_path() / ("cdpr-identity-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string scenario;
+  {
+    std::ifstream in(data_dir() + "/tiny_scenario.yaml");
+    scenario.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  scenario.replace(scenario.find("../../../robots/cogiro.yaml"), 27, "robot.yaml");
+  std::ofstream(dir / "scenario.yaml") << scenario;
+  fs::copy_file(test::source_dir() + "/robots/cogiro.yaml", dir / "robot.yaml");
+  const std::string body =
+      "scenario: scenario.yaml\nseed: 7\nsamples: 3\nvary:\n"
+      "  plant.perturb.mass_scale: {uniform: [0.9, 1.1]}\n";
+  const auto identity_of = [&](const std::string& text) {
+    std::ofstream(dir / "campaign.yaml", std::ios::trunc) << text;
+    return load_campaign((dir / "campaign.yaml").string()).identity();
+  };
+  const std::string original = identity_of(body);
+  EXPECT_EQ(identity_of("# a comment\n" + body), original);  // formatting is not the campaign
+  EXPECT_NE(identity_of(std::string(body).replace(body.find("seed: 7"), 7, "seed: 8")), original);
+  EXPECT_NE(identity_of(std::string(body).replace(body.find("samples: 3"), 10, "samples: 4")),
+            original);
+  EXPECT_NE(identity_of(std::string(body).replace(body.find("1.1]"), 3, "1.2")), original);
+  // The robot file the scenario names is part of it.
+  std::string robot;
+  {
+    std::ifstream in(dir / "robot.yaml");
+    robot.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(dir / "robot.yaml", std::ios::trunc) << robot << "\n# edited\n";
+  EXPECT_NE(identity_of(body), original);
+  fs::remove_all(dir);
 }
 
 }  // namespace

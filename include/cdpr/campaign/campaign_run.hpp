@@ -24,16 +24,21 @@ struct CampaignOptions {
   bool resume = false;
   std::size_t shard_index = 1, shard_count = 1;  //!< --shard I/K: runs r with r % K == I − 1
   std::function<void(const CampaignProgress&)> on_progress;  //!< after each stored run
+  std::function<void(const std::string&)> on_warning;  //!< what does not stop it (no folder lock)
 };
 
 struct CampaignOutcome {
   bool writer = true;  //!< this process wrote DIR (false: an MPI worker rank)
+  //! An MPI worker rank: 0, or the exit code of rank 0's refusal before any run (2 bad input,
+  //! 1 I/O), so that every rank (and mpirun) exits with it. Rank 0 throws the error itself.
+  int worker_exit_code = 0;
   int ranks = 1;
   std::size_t runs = 0, failed = 0, skipped = 0;  //!< this session; skipped: done before
 };
 
 //! Runs the campaign's part. Under `mpirun`/`srun` (detected from the environment, and only when
-//! cdpr was built with MPI) rank 0 hands out run indices to every rank and writes DIR.
+//! cdpr was built with MPI) rank 0 hands out run indices to every rank and writes DIR. DIR is
+//! locked while it runs and runs.csv is in run order when it returns (ResultsStore).
 CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions& options);
 
 //! The run with its full outputs in DIR: timeseries.csv, metrics.json, scenario.yaml (its

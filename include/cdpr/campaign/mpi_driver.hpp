@@ -25,10 +25,15 @@ struct Sinks {
 
 struct MpiOutcome {
   int rank = 0, size = 1;
+  //! Worker ranks: the exit code of rank 0's refusal of the campaign (its `pending` threw before
+  //! any run: 2 for an InputError, 1 otherwise), 0 when it ran. Rank 0 rethrows the error.
+  int refusal_exit_code = 0;
 };
 
 //! Initialises MPI, runs the campaign over the ranks, finalises. Throws cdpr::Error when MPI is
-//! unavailable.
+//! unavailable. An error of rank 0's `pending` (a locked folder, a --resume refusal) is
+//! broadcast, so every rank stops cleanly with its exit code; a failure during the runs aborts
+//! the job (MPI_Abort, exit 1).
 MpiOutcome run(const io::Campaign& campaign, const Sinks& sinks);
 
 }  // namespace cdpr::campaign::mpi

@@ -1,23 +1,33 @@
 #pragma once
 //! The durable results of a campaign: DIR/runs.csv and DIR/timing.csv. Each finished run is one
-//! complete line appended with a single write() and flushed to disk (fdatasync) before the next,
-//! so a campaign killed at any moment leaves every finished run and at most one torn last line.
-//! Opening with `resume` drops a torn or malformed tail (that run is redone) and reports which
-//! runs are done; without `resume` both files start empty.
+//! complete line appended with a single write() and flushed to disk (fdatasync) before the next:
+//! first its timing.csv line, then its runs.csv row, so a campaign killed at any moment leaves
+//! every finished run in both files and at most one torn last line in each. Opening with `resume`
+//! drops a torn or malformed tail (that run is redone) and reports which runs are done; without
+//! `resume` both files start empty.
+//!
+//! The store holds DIR's lock (FolderLock) for its lifetime and keeps DIR/campaign_manifest.txt:
+//! `resume` accepts only a folder whose manifest is this campaign's. finish() rewrites runs.csv
+//! in run order (atomically); until then rows are in completion order.
 #include <cstddef>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "cdpr/campaign/campaign_folder.hpp"
 #include "cdpr/campaign/run_row.hpp"
 
 namespace cdpr::campaign {
 
 class ResultsStore {
  public:
-  //! Throws cdpr::Error on I/O failure and InputError("--resume", ...) when DIR/runs.csv is not
-  //! this campaign's (another header).
-  ResultsStore(const std::string& dir, const io::Campaign& campaign, bool resume);
+  //! Throws cdpr::Error on I/O failure, InputError("--out", ...) when another process writes DIR
+  //! and InputError("--resume", ...) when DIR is not this campaign's (its manifest differs, or it
+  //! has rows and no manifest). `warn` hears what does not stop the campaign (no lock support).
+  ResultsStore(const std::string& dir, const io::Campaign& campaign, bool resume,
+               const std::function<void(const std::string&)>& warn = {});
   ~ResultsStore();
   ResultsStore(const ResultsStore&) = delete;
   ResultsStore& operator=(const ResultsStore&) = delete;
@@ -30,9 +40,15 @@ class ResultsStore {
   //! already stored is ignored, so nothing is ever duplicated.
   void append(const RunResult& result, const std::string& worker);
 
+  //! The end of a session that stored everything it had to: runs.csv rewritten with its rows in
+  //! run order (a temporary file renamed over it; nothing done when already in order). No
+  //! append() after it.
+  void finish();
+
   std::string runs_path() const;
 
  private:
+  std::unique_ptr<FolderLock> lock_;
   std::string dir_;
   int runs_fd_ = -1, timing_fd_ = -1;
   std::vector<bool> done_;
