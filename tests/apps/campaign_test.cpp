@@ -221,52 +221,59 @@ TEST(CliCampaign, SigkillThenResumeLosesAndRepeatsNothing) {
   }
 }
 
-// The tiny campaign written elsewhere, with `edit` applied to its text ("seed: 7" -> "seed: 8").
-std::string edited_campaign(const std::string& name, const std::string& from,
-                            const std::string& to) {
-  std::string text = slurp(campaign_file());
-  const std::string scenario = cdpr::test::source_dir() + "/tests/campaign/data/tiny_scenario.yaml";
-  text.replace(text.find("tiny_scenario.yaml"), 18, scenario);
+// A campaign of 4 short runs (PID+ only, 4 samples), cheap enough for every folder test (the
+// sanitizer run included), in the scratch folder with `from` -> `to` applied to its text.
+std::string small_campaign(const std::string& name, const std::string& from = "",
+                           const std::string& to = "", bool relative_scenario = false) {
+  const fs::path scenario = cdpr::test::source_dir() + "/tests/campaign/data/tiny_scenario.yaml";
+  std::string text =
+      "scenario: " +
+      (relative_scenario ? fs::relative(scenario, scratch_root()) : scenario).string() +
+      "\ncontrollers: [pid_plus]\nseed: 7\nsamples: 4\nvary:\n"
+      "  trajectory.max_velocity: {values: [0.2]}\n"
+      "  plant.perturb.mass_scale: {uniform: [0.9, 1.1]}\n";
   if (!from.empty()) text.replace(text.find(from), from.size(), to);
   const fs::path path = scratch(name + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
 
-fs::path copy_of_reference(const std::string& name) {
-  (void)reference();
+// The folder of the small campaign, run with --jobs 1.
+fs::path small_folder(const std::string& name) {
   const fs::path out = scratch(name);
-  fs::copy(scratch_root() / "jobs1", out, fs::copy_options::recursive);
+  EXPECT_EQ(campaign(out, "--jobs 1", "", small_campaign(name + "_campaign")), 0)
+      << slurp(out.string() + ".err");
   return out;
 }
 
 TEST(CliCampaign, ResumeRefusesTheFolderOfAnotherCampaignAndKeepsItsRows) {
-  for (const auto& [from, to, says] : {std::tuple{"seed: 7", "seed: 8", "seed: 7 there, 8 here"},
-                                       std::tuple{"samples: 3", "samples: 4", "samples: 3 there"},
-                                       std::tuple{"[0.2, 0.4]", "[0.2, 0.5]", "another base"}}) {
-    const fs::path out = copy_of_reference("other_campaign");
-    const std::string before = slurp(out / "runs.csv");
-    EXPECT_EQ(campaign(out, "--resume", "", edited_campaign("edited", from, to)), 2) << to;
+  const fs::path out = small_folder("other_campaign");
+  const std::string before = slurp(out / "runs.csv");
+  ASSERT_EQ(lines(before).size(), 5u);
+  for (const auto& [from, to, says] :
+       {std::tuple{"seed: 7", "seed: 8", "seed: 7 there, 8 here"},
+        std::tuple{"samples: 4", "samples: 5", "samples: 4 there, 5 here"},
+        std::tuple{"[0.2]", "[0.3]", "another base scenario, vary values"}}) {
+    EXPECT_EQ(campaign(out, "--resume", "", small_campaign("edited", from, to)), 2) << to;
     const std::string err = slurp(out.string() + ".err");
     EXPECT_NE(err.find("--resume"), std::string::npos) << err;
     EXPECT_NE(err.find(says), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_EQ(slurp(out / "runs.csv"), before);  // untouched
   }
-  // The same campaign from another file and folder (its scenario named by an absolute path) is
-  // the same campaign: nothing to run.
-  const fs::path out = copy_of_reference("same_campaign");
+  // The same campaign from another file, with a comment and its scenario named by a relative
+  // path, is the same campaign: nothing to run, nothing changed.
   const std::string timing = slurp(out / "timing.csv");
-  EXPECT_EQ(campaign(out, "--resume", "", edited_campaign("moved", "", "")), 0)
-      << slurp(out.string() + ".err");
+  const std::string same = small_campaign("moved", "scenario:", "# moved\nscenario:", true);
+  EXPECT_EQ(campaign(out, "--resume", "", same), 0) << slurp(out.string() + ".err");
   EXPECT_EQ(slurp(out / "timing.csv"), timing);
-  EXPECT_EQ(rows_of(out / "runs.csv").by_run, reference().by_run);
+  EXPECT_EQ(slurp(out / "runs.csv"), before);
 }
 
 TEST(CliCampaign, ResumeRefusesRowsThatNoManifestVouchesFor) {
-  const fs::path out = copy_of_reference("no_manifest");
+  const fs::path out = small_folder("no_manifest");
   fs::remove(out / "campaign_manifest.txt");
-  EXPECT_EQ(campaign(out, "--resume"), 2);
+  EXPECT_EQ(campaign(out, "--resume", "", small_campaign("no_manifest_campaign")), 2);
   EXPECT_NE(slurp(out.string() + ".err").find("campaign_manifest.txt"), std::string::npos);
 }
 
@@ -288,11 +295,11 @@ class HeldLock {
 
 TEST(CliCampaign, ASecondCampaignOnAFolderInUseRefusesAndTouchesNothing) {
   for (const std::string resume : {"", "--resume"}) {
-    const fs::path out = copy_of_reference("locked");
+    const fs::path out = small_folder("locked");
     const std::string before = slurp(out / "runs.csv");
     const HeldLock lock(out);
     ASSERT_TRUE(lock.locked());
-    EXPECT_EQ(campaign(out, "--jobs 1 " + resume), 2);
+    EXPECT_EQ(campaign(out, "--jobs 1 " + resume, "", small_campaign("locked_campaign")), 2);
     const std::string err = slurp(out.string() + ".err");
     EXPECT_NE(err.find("campaign.lock"), std::string::npos) << err;
     EXPECT_EQ(slurp(out / "runs.csv"), before);
@@ -306,15 +313,14 @@ TEST(CliCampaign, RefusalsUnderMpirunExitTwoOnEveryRank) {
   const std::string mpirun = std::string("ASAN_OPTIONS=detect_leaks=0 '") + CDPR_MPIEXEC + "' " +
                              (::geteuid() == 0 ? "--allow-run-as-root " : "") +
                              "--oversubscribe -n 2 ";
-  const fs::path out = copy_of_reference("mpi_refusals");
+  const fs::path out = small_folder("mpi_refusals");
   const std::string before = slurp(out / "runs.csv");
-  EXPECT_EQ(campaign(out, "--resume", mpirun, edited_campaign("mpi_seed", "seed: 7", "seed: 8")),
-            2);
+  EXPECT_EQ(campaign(out, "--resume", mpirun, small_campaign("mpi_seed", "seed: 7", "seed: 8")), 2);
   EXPECT_NE(slurp(out.string() + ".err").find("seed: 7 there"), std::string::npos);
   {
     const HeldLock lock(out);
     ASSERT_TRUE(lock.locked());
-    EXPECT_EQ(campaign(out, "", mpirun), 2);
+    EXPECT_EQ(campaign(out, "", mpirun, small_campaign("mpi_locked")), 2);
     EXPECT_NE(slurp(out.string() + ".err").find("campaign.lock"), std::string::npos);
   }
   EXPECT_EQ(slurp(out / "runs.csv"), before);
@@ -322,18 +328,22 @@ TEST(CliCampaign, RefusalsUnderMpirunExitTwoOnEveryRank) {
 }
 
 TEST(CliCampaign, AfterASessionRowsAreInRunOrder) {
-  // A folder whose rows came in another order (as threads and ranks finish them), three runs
+  // A folder whose rows came in another order (as threads and ranks finish them), two runs
   // missing: --resume adds them and leaves every row in run order, the file of a --jobs 1 run.
-  const fs::path out = copy_of_reference("unordered");
+  const fs::path in_order = small_folder("in_order");
+  const fs::path out = scratch("unordered");
+  fs::copy(in_order, out, fs::copy_options::recursive);
   std::vector<std::string> ls = lines(slurp(out / "runs.csv"));
+  ASSERT_EQ(ls.size(), 5u);
   std::reverse(ls.begin() + 1, ls.end());
-  ls.erase(ls.begin() + 1, ls.begin() + 4);  // runs 11, 10, 9
+  ls.erase(ls.begin() + 1, ls.begin() + 3);  // runs 3, 2
   {
     std::ofstream f(out / "runs.csv", std::ios::trunc);
     for (const std::string& l : ls) f << l << "\n";
   }
-  ASSERT_EQ(campaign(out, "--jobs 2 --resume"), 0) << slurp(out.string() + ".err");
-  EXPECT_EQ(slurp(out / "runs.csv"), slurp(scratch_root() / "jobs1" / "runs.csv"));
+  ASSERT_EQ(campaign(out, "--jobs 2 --resume", "", small_campaign("unordered_campaign")), 0)
+      << slurp(out.string() + ".err");
+  EXPECT_EQ(slurp(out / "runs.csv"), slurp(in_order / "runs.csv"));
 }
 
 TEST(CliCampaign, ARunsScenarioNamesEveryFileByItsAbsolutePath) {
