@@ -73,14 +73,14 @@ TEST(ResultsStore, ResumeKeepsFinishedRowsDropsATornLineAndNeverDuplicates) {
   fs::remove_all(dir);
 }
 
-struct Store : ::testing::Test {
+struct ResultsStoreOnDisk : ::testing::Test {
   const io::Campaign c =
       io::load_campaign(test::source_dir() + "/tests/campaign/data/tiny_campaign.yaml");
   const fs::path dir =
       fs::temp_directory_path() / ("cdpr-store-" + std::to_string(::getpid()) + "-" +
                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Store() { fs::remove_all(dir); }
-  ~Store() override { fs::remove_all(dir); }
+  ResultsStoreOnDisk() { fs::remove_all(dir); }
+  ~ResultsStoreOnDisk() override { fs::remove_all(dir); }
   RunResult row(std::size_t run) const {
     std::string r = std::to_string(run);
     for (std::size_t i = 1; i < runs_csv_fields(c); ++i) r += ",v";
@@ -88,7 +88,7 @@ struct Store : ::testing::Test {
   }
 };
 
-TEST_F(Store, FinishLeavesTheRowsInRunOrder) {
+TEST_F(ResultsStoreOnDisk, FinishLeavesTheRowsInRunOrder) {
   {
     ResultsStore store(dir.string(), c, false);
     for (const std::size_t run : {5u, 0u, 11u, 3u}) store.append(row(run), "t0");
@@ -108,7 +108,7 @@ TEST_F(Store, FinishLeavesTheRowsInRunOrder) {
                                         "\n");
 }
 
-TEST_F(Store, ARunWithItsRowHasItsTimingLineWhereverTheWritingStops) {
+TEST_F(ResultsStoreOnDisk, ARunWithItsRowHasItsTimingLineWhereverTheWritingStops) {
   // The process stops between its writes (here: a file-size limit makes the second-written
   // file's write fail, as a kill there would end it). timing.csv is made long, so that it is the
   // file that hits the limit while runs.csv still has room.
