@@ -139,21 +139,27 @@ ResultsStore::ResultsStore(const std::string& dir, const io::Campaign& campaign,
       if (!done_[r]) done_[r] = true, ++done_count_;
     if (fs::exists(timing)) keep_timing = complete_lines_bytes(read_all(timing));
   }
-  runs_fd_ = open_append(runs);
-  timing_fd_ = open_append(timing);
-  // Drop a torn tail (or everything, when not resuming) before appending, on disk before the
-  // manifest changes: a crash in between leaves an empty folder under the old manifest, never
-  // old rows under the new one.
-  for (const auto& [fd, keep, path] :
-       {std::tuple{runs_fd_, keep_runs, runs}, std::tuple{timing_fd_, keep_timing, timing}}) {
-    if (::ftruncate(fd, static_cast<off_t>(keep)) != 0 || ::fdatasync(fd) != 0)
-      throw Error(path.string() + ": cannot truncate (" + std::strerror(errno) + ")");
+  try {
+    runs_fd_ = open_append(runs);
+    timing_fd_ = open_append(timing);
+    // Drop a torn tail (or everything, when not resuming) before appending, on disk before the
+    // manifest changes: a crash in between leaves an empty folder under the old manifest, never
+    // old rows under the new one.
+    for (const auto& [fd, keep, path] :
+         {std::tuple{runs_fd_, keep_runs, runs}, std::tuple{timing_fd_, keep_timing, timing}}) {
+      if (::ftruncate(fd, static_cast<off_t>(keep)) != 0 || ::fdatasync(fd) != 0)
+        throw Error(path.string() + ": cannot truncate (" + std::strerror(errno) + ")");
+    }
+    if (!manifest_matches) write_file_durably(manifest.string(), this_manifest);
+    if (keep_runs == 0) write_all(runs_fd_, header + "\n", runs.string());
+    if (keep_timing == 0) write_all(timing_fd_, std::string(kTimingHeader) + "\n", timing.string());
+    ::fdatasync(runs_fd_);
+    ::fdatasync(timing_fd_);
+  } catch (...) {  // no destructor runs for a constructor that throws
+    if (runs_fd_ >= 0) ::close(runs_fd_);
+    if (timing_fd_ >= 0) ::close(timing_fd_);
+    throw;
   }
-  if (!manifest_matches) write_file_durably(manifest.string(), this_manifest);
-  if (keep_runs == 0) write_all(runs_fd_, header + "\n", runs.string());
-  if (keep_timing == 0) write_all(timing_fd_, std::string(kTimingHeader) + "\n", timing.string());
-  ::fdatasync(runs_fd_);
-  ::fdatasync(timing_fd_);
 }
 
 ResultsStore::~ResultsStore() {
