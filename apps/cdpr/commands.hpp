@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace cdpr::sim {
 struct SimulationProgress;
 struct Metrics;
@@ -113,10 +117,29 @@ struct PredictionArgs {
 };
 int run_prediction(const PredictionArgs& args);
 
+struct FkArgs {
+  std::string robot;
+  std::vector<double> lengths;  // m, one per cable
+  std::vector<double> guess;    // X Y Z ROLL PITCH YAW (m, rad); empty: the default guess
+};
+//! Adds `fk` to the command line (apps/cdpr/fk.cpp); returns the subcommand.
+CLI::App* add_fk_command(CLI::App& app, FkArgs& args);
+int run_fk(const FkArgs& args);
+
+struct CalibrateArgs {
+  std::string robot, measurements, out;
+  double length_noise = 0.0;  // m; 0: estimated from the residuals
+  bool no_offsets = false;    // hold the length offsets at the robot file's values
+};
+//! Adds `calibrate` to the command line (apps/cdpr/calibrate.cpp); returns the subcommand.
+CLI::App* add_calibrate_command(CLI::App& app, CalibrateArgs& args);
+int run_calibrate(const CalibrateArgs& args);
+
 //! Exit statuses.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // I/O or internal error
 inline constexpr int kExitBadInput = 2;  // a bad file, field or argument
 inline constexpr int kExitDiverged = 3;  // a simulation stopped early (partial results marked)
+inline constexpr int kExitNotConverged = 3;  // fk: no pose meets the lengths (JSON still printed)
 
 }  // namespace cdpr::cli

@@ -159,6 +159,11 @@ int main(int argc, char** argv) {
   bool campaign_no_figures = false;
   cmd_campaign->add_flag("--no-figures", campaign_no_figures, "skip summary.md and the figures");
 
+  FkArgs fk;
+  CLI::App* cmd_fk = add_fk_command(app, fk);
+  CalibrateArgs calibrate;
+  CLI::App* cmd_calibrate = add_calibrate_command(app, calibrate);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -188,6 +193,8 @@ int main(int argc, char** argv) {
     if (*cmd_ladder) return run_ladder(ladder);
     if (*cmd_campaign) return run_campaign(campaign);
     if (*cmd_pred) return run_prediction(prediction);
+    if (*cmd_fk) return run_fk(fk);
+    if (*cmd_calibrate) return run_calibrate(calibrate);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

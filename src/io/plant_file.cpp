@@ -101,8 +101,27 @@ sim::WinchSettings read_winches(const YAML::Node& node, const std::string& file)
 
 sim::SensingSettings read_sensing(const YAML::Node& node, const std::string& file) {
   const std::string path = "plant.sensing";
-  check_keys(node, {"position_noise", "orientation_noise", "velocity_cutoff"}, path, file);
+  check_keys(node,
+             {"source", "length_noise", "position_noise", "orientation_noise", "velocity_cutoff"},
+             path, file);
   sim::SensingSettings s;
+  if (const YAML::Node n = optional(node, "source"); n.IsDefined()) {
+    const std::string source = read_string(n, child_path(path, "source"), file);
+    if (source == "encoders")
+      s.source = sim::MeasurementSource::encoders;
+    else if (source != "pose")
+      fail(n, child_path(path, "source"), "pose or encoders", file);
+  }
+  // Each source has its own noise: a tracker's on the pose, the encoders' on the lengths.
+  const bool encoders = s.source == sim::MeasurementSource::encoders;
+  for (const char* key : {"position_noise", "orientation_noise"})
+    if (const YAML::Node n = optional(node, key); n.IsDefined() && encoders)
+      fail(n, child_path(path, key),
+           "nothing with source: encoders (the pose is not measured; use length_noise)", file);
+  if (const YAML::Node n = optional(node, "length_noise"); n.IsDefined() && !encoders)
+    fail(n, child_path(path, "length_noise"),
+         "nothing with source: pose (use position_noise, orientation_noise)", file);
+  s.length_noise = optional_number(node, "length_noise", path, file, 0.0, false, "m");
   s.position_noise = optional_number(node, "position_noise", path, file, 0.0, false, "m");
   s.orientation_noise = optional_number(node, "orientation_noise", path, file, 0.0, false, "rad");
   s.velocity_cutoff = optional_number(node, "velocity_cutoff", path, file, 50.0, true, "Hz");

@@ -106,7 +106,7 @@ model::RobotDescription parse_root(const YAML::Node& root, const std::string& fi
   for (std::size_t i = 0; i < cables.size(); ++i) {
     const std::string path = index_path("cables", i);
     const YAML::Node cable = cables[i];
-    check_keys(cable, {"anchor", "attachment", "tension"}, path, file);
+    check_keys(cable, {"anchor", "attachment", "tension", "length_offset"}, path, file);
     lines.note(path, cable);
     model::CableDescription c;
     const YAML::Node anchor =
@@ -117,6 +117,10 @@ model::RobotDescription parse_root(const YAML::Node& root, const std::string& fi
         require(cable, "attachment", path, file, "a list of 3 finite numbers (m)");
     c.attachment_platform = read_vector3(attachment, child_path(path, "attachment"), file);
     lines.note(child_path(path, "attachment"), attachment);
+    if (const YAML::Node offset = optional(cable, "length_offset"); offset.IsDefined()) {
+      c.length_offset = read_number(offset, child_path(path, "length_offset"), file);
+      lines.note(child_path(path, "length_offset"), offset);
+    }
 
     TensionLimits own;
     if (const YAML::Node t = optional(cable, "tension"); t.IsDefined())

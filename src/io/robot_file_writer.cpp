@@ -59,6 +59,7 @@ std::string robot_file_yaml(const model::RobotDescription& robot, const std::str
     out += "  - {anchor: " + vector_text(c.anchor_world) +
            ", attachment: " + vector_text(c.attachment_platform);
     if (!shared) out += ", tension: " + limits_text(c.tension_min, c.tension_max);
+    if (c.length_offset != 0.0) out += ", length_offset: " + format_number(c.length_offset);
     out += "}\n";
   }
   return out;

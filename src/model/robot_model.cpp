@@ -79,6 +79,9 @@ void validate(const RobotDescription& d) {
     if (!std::isfinite(c.tension_max) || !(c.tension_max > c.tension_min))
       throw InputError(cable_field(i, "tension.max"), format_number(c.tension_max),
                        "a finite number > tension.min = " + format_number(c.tension_min) + " (N)");
+    if (!std::isfinite(c.length_offset))
+      throw InputError(cable_field(i, "length_offset"), format_number(c.length_offset),
+                       "a finite number (m)");
   }
 }
 
@@ -91,12 +94,14 @@ RobotModel::RobotModel(RobotDescription description) : description_(std::move(de
   attachments_platform_.resize(3, m);
   tension_min_.resize(m);
   tension_max_.resize(m);
+  length_offsets_.resize(m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const CableDescription& c = description_.cables[static_cast<std::size_t>(i)];
     anchors_world_.col(i) = c.anchor_world;
     attachments_platform_.col(i) = c.attachment_platform;
     tension_min_[i] = c.tension_min;
     tension_max_[i] = c.tension_max;
+    length_offsets_[i] = c.length_offset;
   }
 }
 

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/sim/encoder_sensor.hpp"
 #include "cdpr/sim/random_source.hpp"
 #include "cdpr/sim/rigid_plant.hpp"
 
@@ -45,7 +46,15 @@ RobotAsBuilt::RobotAsBuilt(const PlantSettings& settings,
     plant_ = std::make_unique<RigidPlant>(*true_robot_);
     actuator_ = std::make_unique<IdealActuator>();
   }
-  if (settings.sensing)
+  if (settings.sensing && settings.sensing->source == MeasurementSource::encoders) {
+    if (!controllers_robot)
+      throw ArgumentError("RobotAsBuilt: encoder sensing needs the controllers' robot");
+    controllers_robot_ = controllers_robot;  // the FK's model: kept alive with the sensor
+    sensor_ =
+        std::make_unique<EncoderSensor>(*controllers_robot_, *settings.sensing, control_period,
+                                        stage_generator(settings.seed, RandomStage::sensing),
+                                        settings.cables ? settings.cables->stiffness : VectorX());
+  } else if (settings.sensing)
     sensor_ = std::make_unique<NoisySensor>(*settings.sensing, control_period,
                                             stage_generator(settings.seed, RandomStage::sensing));
   else

@@ -15,6 +15,7 @@ from ._cdpr import (
     Trajectory as Trajectory,
     capacity_margin as capacity_margin,
     controller_names as controller_names,
+    forward_kinematics as forward_kinematics,
     import_caspr as import_caspr,
     load_robot as load_robot,
     load_scenario as load_scenario,

@@ -108,5 +108,10 @@ def workspace(robot: Robot, box: npt.ArrayLike, step: float,
     """The workspace grid of `cdpr workspace`: pose (n, 6), feasible, capacity_margin (N),
     min_static_tension, max_static_tension (N) in workspace.csv's order; poses, feasible_count,
     volume (m^3)."""
+def forward_kinematics(robot: Robot, lengths: npt.ArrayLike,
+                       guess: npt.ArrayLike | None = None) -> dict[str, Any]:
+    """The pose from measured cable lengths (m), as `cdpr fk`: pose (6,), residual (m),
+    converged, iterations, covariance (6, 6) per 1 m^2 of length variance, status,
+    condition_number, residuals (m,)."""
 def import_caspr(bodies: str, cables: str, cable_set: str = "") -> Robot:
     """A robot from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""

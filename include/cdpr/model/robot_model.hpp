@@ -16,6 +16,10 @@ struct CableDescription {
       Vector3::Zero();       //!< B_i, m, platform frame (from the reference point)
   double tension_min = 0.0;  //!< N
   double tension_max = 0.0;  //!< N
+  //! What a length sensor (winch encoder) reads beyond the geometric length, m (`length_offset`
+  //! in the robot file, default 0; estimated by `cdpr calibrate`): measured = l_i + offset. The
+  //! geometry (lengths, W) ignores it; forward kinematics subtracts it (docs/kinematics.md).
+  double length_offset = 0.0;
 };
 
 //! Plain data, as read from a robot file; RobotModel validates it.
@@ -48,6 +52,7 @@ class RobotModel {
   const Matrix3X& attachments_platform() const noexcept { return attachments_platform_; }  //!< 3×m
   const VectorX& tension_min() const noexcept { return tension_min_; }                     //!< m, N
   const VectorX& tension_max() const noexcept { return tension_max_; }                     //!< m, N
+  const VectorX& length_offsets() const noexcept { return length_offsets_; }  //!< m, per cable
 
  private:
   RobotDescription description_;
@@ -55,6 +60,7 @@ class RobotModel {
   Matrix3X attachments_platform_;
   VectorX tension_min_;
   VectorX tension_max_;
+  VectorX length_offsets_;
 };
 
 }  // namespace cdpr::model

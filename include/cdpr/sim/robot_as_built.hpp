@@ -27,7 +27,8 @@ struct PlantSettings {
   std::optional<RobotPerturbation> perturb;
   std::optional<CableSettings> cables;  //!< with winches: an ElasticPlant
   std::optional<WinchSettings> winches;
-  std::optional<SensingSettings> sensing;  //!< a NoisySensor (else exact)
+  //! a NoisySensor, or with source encoders an EncoderSensor (else exact)
+  std::optional<SensingSettings> sensing;
   int delay_steps = 0;
   std::uint64_t seed = 0;
 };
@@ -52,6 +53,7 @@ class RobotAsBuilt {
 
  private:
   std::shared_ptr<const model::RobotModel> true_robot_;
+  std::shared_ptr<const model::RobotModel> controllers_robot_;  //!< set for encoder sensing
   std::unique_ptr<Plant> plant_;
   ElasticPlant* elastic_ = nullptr;
   std::unique_ptr<Actuator> actuator_;

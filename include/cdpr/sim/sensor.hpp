@@ -24,6 +24,9 @@ class Sensor {
   virtual void reset(double t0, const Plant& plant, control::PlatformState& out) = 0;
   //! The measurement at time t; allocates nothing after reset().
   virtual void measure(double t, const Plant& plant, control::PlatformState& out) = 0;
+  //! The tension command of this tick (N), after the controller's step: a sensor that needs it
+  //! (EncoderSensor's stretch compensation) keeps a copy. Allocates nothing.
+  virtual void command_applied(const VectorX& tensions) { (void)tensions; }
 };
 
 class ExactSensor final : public Sensor {
@@ -32,10 +35,18 @@ class ExactSensor final : public Sensor {
   void measure(double t, const Plant& plant, control::PlatformState& out) override;
 };
 
+//! What the controllers measure (`plant.sensing.source`).
+enum class MeasurementSource {
+  pose,      //!< the pose (a tracker): NoisySensor
+  encoders,  //!< only the cable lengths, the pose by forward kinematics: EncoderSensor
+};
+
 struct SensingSettings {
   double position_noise = 0.0;     //!< σ_p, m
   double orientation_noise = 0.0;  //!< σ_r, rad
   double velocity_cutoff = 50.0;   //!< f_c of the velocity estimator, Hz
+  MeasurementSource source = MeasurementSource::pose;
+  double length_noise = 0.0;  //!< σ_l of each encoder length, m (source encoders)
 };
 
 class NoisySensor final : public Sensor {
