@@ -29,7 +29,8 @@ void print_campaign_progress(const campaign::CampaignProgress& p) {
 
 int run_campaign(const CampaignArgs& args) {
   // Everything is validated here, before any run starts or any file is touched.
-  const io::Campaign campaign = io::load_campaign(args.campaign);
+  io::Campaign campaign = io::load_campaign(args.campaign);
+  campaign.force_preflight = args.force;
   if (args.run >= 0) {
     const campaign::RunResult r =
         campaign::run_single(campaign, static_cast<std::size_t>(args.run), args.out);

@@ -64,6 +64,7 @@ struct CampaignArgs {
   long long run = -1;  // >= 0: only that run, with its full outputs
   bool quiet = false;
   bool figures = true;
+  bool force = false;  // run what the pre-flight check refuses
 };
 int run_campaign(const CampaignArgs& args);
 

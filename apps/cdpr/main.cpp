@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
   cmd_campaign->add_option("--run", campaign.run, "only run K, with its full outputs in --out")
       ->check(CLI::NonNegativeNumber);
   cmd_campaign->add_flag("--quiet", campaign.quiet, "no progress on stderr");
+  cmd_campaign->add_flag("--force", campaign.force,
+                         "run even the runs the pre-flight check refuses (else status refused)");
   bool campaign_no_figures = false;
   cmd_campaign->add_flag("--no-figures", campaign_no_figures, "skip summary.md and the figures");
 

@@ -2,8 +2,8 @@
 #include <filesystem>
 #include <functional>
 
-#include "cdpr/analysis/preflight.hpp"
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/preflight_policy.hpp"
 #include "cdpr/io/qp_dump.hpp"
 #include "cdpr/io/replay.hpp"
 #include "cdpr/io/scenario_file.hpp"
@@ -15,26 +15,19 @@ namespace cdpr::cli {
 
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force) {
-  const analysis::PreflightReport report =
-      analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
-  const std::string line = report.summary();
-  switch (report.verdict) {
-    case analysis::PreflightVerdict::ok:
-      return true;
-    case analysis::PreflightVerdict::thin_margin:
-      std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s\n", scenario_file.c_str(),
-                   line.c_str());
-      return true;
-    case analysis::PreflightVerdict::refused:
-      if (force) {
-        std::fprintf(stderr, "cdpr: warning: %s: pre-flight: %s; running anyway (--force)\n",
-                     scenario_file.c_str(), line.c_str());
-        return true;
-      }
-      std::fprintf(stderr, "cdpr: %s: pre-flight: %s (--force runs it anyway)\n",
-                   scenario_file.c_str(), line.c_str());
-      return false;
+  // The decision is the library's (io::preflight_scenario), shared with Python and campaigns;
+  // the CLI only prints it.
+  const io::PreflightDecision decision = io::preflight_scenario(scenario);
+  for (const std::string& warning : decision.warnings)
+    std::fprintf(stderr, "cdpr: warning: %s: %s\n", scenario_file.c_str(), warning.c_str());
+  if (!decision.refused) return true;
+  if (force) {
+    std::fprintf(stderr, "cdpr: warning: %s: %s; running anyway (--force)\n",
+                 scenario_file.c_str(), decision.refusal.c_str());
+    return true;
   }
+  std::fprintf(stderr, "cdpr: %s: %s (--force runs it anyway)\n", scenario_file.c_str(),
+               decision.refusal.c_str());
   return false;
 }
 

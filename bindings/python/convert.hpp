@@ -1,7 +1,9 @@
 #pragma once
-// Checked conversions from what a Python user passes to the library's types: a wrong type raises
-// TypeError, a wrong shape or a non-finite number ValueError, so nothing reaches the library that
-// it would reject as a programming error (or crash on).
+// Checked conversions from what a Python user passes to the library's types: a wrong type (a
+// string, a complex number, a bool) raises cdpr.InputTypeError (an InputError and a TypeError),
+// a wrong shape or a non-finite number ValueError, a number beyond a double's range InputError,
+// so nothing reaches the library that it would reject as a programming error (or crash on).
+// Only real numbers are accepted: Python int/float and numpy integer/floating scalars or arrays.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -19,8 +21,14 @@ VectorX to_vector(const py::handle& value, Eigen::Index size, const char* what);
 PoseVector to_pose(const py::handle& value, const char* what = "pose");
 TwistVector to_twist(const py::handle& value, const char* what = "twist");
 
-//! A finite number named `what`.
+//! A finite real number named `what`.
 double to_finite(const py::handle& value, const char* what);
+
+//! An integer (Python int or numpy integer, not bool) named `what`.
+long long to_integer(const py::handle& value, const char* what);
+
+//! Creates cdpr.InputTypeError (bases: `input_error`, TypeError) in module m; call once, first.
+void bind_input_type_error(py::module_& m, const py::handle& input_error);
 
 //! A numpy copy of an Eigen vector (1-D) or matrix (2-D).
 template <class Derived>

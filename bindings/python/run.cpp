@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "cdpr/io/preflight_policy.hpp"
 #include "cdpr/io/results.hpp"
 #include "cdpr/io/study.hpp"
 
@@ -53,6 +54,24 @@ void bind_run(py::module_& m) {
       py::arg("scenario"), py::arg("controller"),
       "Runs the scenario with the named controller; returns the texts of metrics.json and\n"
       "timeseries.csv (cdpr.simulate() turns them into a Run).");
+  m.def(
+      "preflight",
+      [](const Scenario& s) {
+        io::PreflightDecision decision;
+        {
+          py::gil_scoped_release release;
+          decision = io::preflight_scenario(*s.data);
+        }
+        py::dict out;
+        out["refused"] = decision.refused;
+        out["refusal"] = decision.refusal;
+        out["warnings"] = decision.warnings;
+        out["summary"] = decision.report.summary();
+        return out;
+      },
+      py::arg("scenario"),
+      "The pre-flight check every entry point runs (io::preflight_scenario): a dict with refused\n"
+      "(bool), refusal and warnings (lines 'pre-flight: ...' without the file name) and summary.");
   m.def(
       "controller_names",
       [] {

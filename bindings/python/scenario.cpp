@@ -2,6 +2,8 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "cdpr/io/scenario_limits.hpp"
+#include "cdpr/core/error.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "convert.hpp"
 
@@ -24,10 +26,12 @@ io::Scenario& edit_line(Scenario& s, const char* what) {
   return scenario;
 }
 
-double positive(const py::handle& value, const char* what) {
-  const double v = to_finite(value, what);
-  if (!(v > 0.0)) throw py::value_error(std::string(what) + ": expected a positive number");
-  return v;
+// The trajectory's own duration after an edit of start, goal or hold must still fit in a run,
+// as the file loader requires (its message, naming the field edited).
+void check_planned_run(const Scenario& s, const char* what) {
+  if (s.data->simulation.duration >= 0.0) return;  // an explicit duration decides the run
+  io::check_run_duration(s.data->make_reference()->duration(), s.data->simulation.control_period,
+                         what, s.data->path);
 }
 
 }  // namespace
@@ -57,34 +61,62 @@ void bind_scenario(py::module_& m) {
             return d < 0.0 ? s.data->make_reference()->duration() : d;
           },
           [](Scenario& s, const py::handle& v) {
-            edit(s).simulation.duration = positive(v, "duration");
+            const double d = to_finite(v, "duration");
+            io::check_run_duration(d, s.data->simulation.control_period, "duration", s.data->path);
+            edit(s).simulation.duration = d;
           },
           "simulated time, s (default: the trajectory's motion + hold)")
       .def_property(
           "substeps", [](const Scenario& s) { return s.data->simulation.substeps; },
-          [](Scenario& s, int v) {
-            if (v < 1) throw py::value_error("substeps: expected an integer >= 1");
-            edit(s).simulation.substeps = v;
+          [](Scenario& s, const py::handle& value) {
+            const long long v = to_integer(value, "substeps");
+            if (v < 1 || v > 1000000)
+              throw InputError("substeps", std::to_string(v), "an integer in [1, 1000000]",
+                               s.data->path);
+            edit(s).simulation.substeps = static_cast<int>(v);
           },
           "RK4 steps of the plant per control period (at least)")
       .def_property(
           "start", [](const Scenario& s) { return to_numpy(s.data->trajectory.start); },
           [](Scenario& s, const py::handle& v) {
-            edit_line(s, "start").trajectory.start = to_pose(v, "start");
+            const PoseVector pose = to_pose(v, "start");
+            io::Scenario before = *s.data;
+            edit_line(s, "start").trajectory.start = pose;
+            try {
+              check_planned_run(s, "start");
+            } catch (...) {
+              *s.data = std::move(before);  // a refused edit leaves the scenario as it was
+              throw;
+            }
           },
           "trajectory start pose [x y z roll pitch yaw], m and rad")
       .def_property(
           "goal", [](const Scenario& s) { return to_numpy(s.data->trajectory.goal); },
           [](Scenario& s, const py::handle& v) {
-            edit_line(s, "goal").trajectory.goal = to_pose(v, "goal");
+            const PoseVector pose = to_pose(v, "goal");
+            io::Scenario before = *s.data;
+            edit_line(s, "goal").trajectory.goal = pose;
+            try {
+              check_planned_run(s, "goal");
+            } catch (...) {
+              *s.data = std::move(before);  // a refused edit leaves the scenario as it was
+              throw;
+            }
           },
           "trajectory goal pose [x y z roll pitch yaw], m and rad")
       .def_property(
           "hold", [](const Scenario& s) { return s.data->trajectory.hold; },
           [](Scenario& s, const py::handle& v) {
             const double h = to_finite(v, "hold");
-            if (h < 0.0) throw py::value_error("hold: expected a number >= 0");
+            if (h < 0.0) throw InputError("hold", format_number(h), "a number >= 0 (s)", s.data->path);
+            io::Scenario before = *s.data;
             edit_line(s, "hold").trajectory.hold = h;
+            try {
+              check_planned_run(s, "hold");
+            } catch (...) {
+              *s.data = std::move(before);
+              throw;
+            }
           },
           "s at the goal after arrival")
       .def_property(
@@ -93,10 +125,12 @@ void bind_scenario(py::module_& m) {
             if (!s.data->mpc) return py::none();
             return py::int_(s.data->mpc->horizon);
           },
-          [](Scenario& s, int v) {
+          [](Scenario& s, const py::handle& value) {
             if (!s.data->mpc) throw py::value_error("mpc_horizon: the scenario configures no MPC");
-            if (v < 1) throw py::value_error("mpc_horizon: expected an integer >= 1");
-            edit(s).mpc->horizon = v;
+            const long long v = to_integer(value, "mpc_horizon");
+            io::check_mpc_horizon(v, s.data->robot->num_cables(), "controllers.mpc.horizon",
+                                  s.data->path);
+            edit(s).mpc->horizon = static_cast<int>(v);
           },
           "prediction horizon N of the MPC (None when the scenario has no MPC)")
       .def(

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <ctime>
 #include <exception>
+#include <stdexcept>
 
+#include "cdpr/io/preflight_policy.hpp"
 #include "cdpr/io/scenario_file.hpp"
 
 namespace cdpr::campaign {
@@ -29,6 +31,11 @@ std::string csv_cell(const std::string& text) {
   }
   return out + "\"";
 }
+
+// A run the pre-flight check refuses (its one-line reason).
+struct PreflightRefusal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -64,6 +71,10 @@ RunResult execute_run(const io::Campaign& campaign, std::size_t run, io::RunOutp
         io::parse_scenario(campaign.variant_scenario_yaml(run),
                            campaign.scenario_path + " (campaign run " + std::to_string(run) + ")",
                            campaign.scenario_dir());
+    // The pre-flight policy of every entry point: a refused run is a row, not a simulation.
+    if (const io::PreflightDecision preflight = io::preflight_scenario(scenario);
+        preflight.refused && !campaign.force_preflight)
+      throw PreflightRefusal(preflight.refusal);
     io::RunOutput out = io::run_scenario(scenario, spec.controller);
     const sim::Metrics& m = out.metrics;
     for (const double v : {m.max_translation_error, m.rms_translation_error, m.max_rotation_error,
@@ -80,6 +91,10 @@ RunResult execute_run(const io::Campaign& campaign, std::size_t run, io::RunOutp
     row += "," + io::shortest_number(out.result.stop_time) + "," + csv_cell(out.result.message);
     result.failed = out.result.status != sim::SimulationStatus::completed;
     if (output) *output = std::move(out);
+  } catch (const PreflightRefusal& refusal) {
+    for (std::size_t i = 0; i < std::size(kMetricColumns); ++i) row += ",";
+    row += ",refused,,,," + csv_cell(refusal.what());
+    result.failed = true;
   } catch (const std::exception& e) {
     // A run that cannot be built or run is a row of its own, not the end of the campaign.
     for (std::size_t i = 0; i < std::size(kMetricColumns); ++i) row += ",";

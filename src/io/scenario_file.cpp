@@ -12,6 +12,7 @@
 
 #include "cdpr/control/pid_plus_tuning.hpp"
 #include "cdpr/io/robot_file.hpp"
+#include "cdpr/io/scenario_limits.hpp"
 #include "plant_file.hpp"
 #include "scenario_trajectory.hpp"
 #include "yaml_util.hpp"
@@ -21,10 +22,7 @@ namespace {
 
 using namespace detail;
 
-constexpr long long kMinHorizon = 2;      // see read_mpc
-constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
-// The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
-constexpr long long kMaxMpcVariables = 2000;
+constexpr long long kMinHorizon = 2;  // see read_mpc; the rule is io/scenario_limits.hpp's
 // A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
 constexpr double kMaxPolePeriodProduct = 2.0;
 
@@ -279,14 +277,8 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
        "tension_reference", "weight_tension_rate", "offset_free", "estimator", "kalman"},
       path, file);
   control::MpcSettings s;
-  const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
-  // One rule, one message, whatever the value. At least 2: with the prediction's discretisation
-  // the pose one step ahead does not depend on τ₀, so a 1-step horizon cannot act on the pose.
-  const std::string horizon_text =
-      "an integer in [" + std::to_string(kMinHorizon) + ", " + std::to_string(max_horizon) +
-      "] (steps; at least " + std::to_string(kMinHorizon) +
-      " so that the tensions act on a predicted pose, at most " + std::to_string(kMaxMpcVariables) +
-      "/m for m = " + std::to_string(cables) + " cables: the dense QP has m*horizon variables)";
+  const long long max_horizon = max_mpc_horizon(static_cast<int>(cables));
+  const std::string horizon_text = mpc_horizon_expectation(static_cast<int>(cables));  // shared with Python's setter
   const YAML::Node horizon = require(node, "horizon", path, file, horizon_text);
   const std::string horizon_field = child_path(path, "horizon");
   long long steps = 0;

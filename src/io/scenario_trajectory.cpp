@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "cdpr/io/scenario_limits.hpp"
 #include "cdpr/io/trajectory_csv.hpp"
 #include "cdpr/trajectory/sampled_trajectory.hpp"
 #include "cdpr/trajectory/waypoint_trajectory.hpp"
@@ -13,7 +14,7 @@ namespace cdpr::io::detail {
 namespace {
 
 // The record and timeseries.csv hold every control sample (about 1 kB each with the CSV text).
-constexpr double kMaxControlSamples = 1e6;
+constexpr double kMaxControlSamples = kMaxRunControlSamples;  // one limit for files and edits
 constexpr int kMaxWaypoints = 10000;
 // The CSV's interpolation may exceed a bound by this relative amount (rounding of recorded data).
 constexpr double kBoundTolerance = 1e-9;

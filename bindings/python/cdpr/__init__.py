@@ -12,6 +12,7 @@ See docs/python.md for a walkthrough (including stepping a controller in your ow
 """
 import json as _json
 import os as _os
+import warnings as _warnings
 
 import numpy as _np
 
@@ -37,9 +38,9 @@ from ._cdpr import (  # noqa: F401  (re-exported)
 from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
-    "Controller", "InputError", "Plant", "Robot", "Run", "Scenario", "State", "Trajectory",
+    "Controller", "InputError", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
     "capacity_margin", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
-    "make_trajectory", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
+    "make_trajectory", "preflight", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
 
 # The inspect keys whose values are arrays (the rest are a name, numbers and flags).
@@ -118,13 +119,41 @@ class Run:
                 f"{self.metrics['samples']} samples>")
 
 
-def simulate(scenario, controller):
+class PreflightWarning(UserWarning):
+    """What the pre-flight check warns of (a thin tension margin, a cable that may go slack, a
+    refused task run anyway with preflight=False): the CLI's `cdpr: warning:` lines."""
+
+
+def preflight(scenario):
+    """The pre-flight check of `cdpr simulate` (the one policy of every entry point): a dict with
+    refused (bool), refusal (the one-line reason, or ""), warnings (lines) and summary."""
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario: expected a cdpr.Scenario, got {type(scenario).__name__}")
+    return _cdpr.preflight(scenario)
+
+
+def simulate(scenario, controller, preflight=True):
     """Runs `scenario` (a Scenario) with the named controller ("pid_plus", "smc" or "mpc"), exactly
     as `cdpr simulate` does, and returns a Run. The run releases the GIL (run several in a thread
-    pool) and Ctrl-C stops it with KeyboardInterrupt."""
+    pool) and Ctrl-C stops it with KeyboardInterrupt.
+
+    First the pre-flight check, as the CLI's: a task it refuses (e.g. a goal where the static
+    wrench is infeasible) raises InputError with the CLI's line and nothing runs; its warnings
+    are issued as PreflightWarning. preflight=False runs a refused task anyway (the CLI's
+    --force), with the refusal as a PreflightWarning."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"scenario: expected a cdpr.Scenario, got {type(scenario).__name__}")
     if not isinstance(controller, str):
         raise TypeError(f"controller: expected a controller name (str), got {type(controller).__name__}")
+    if controller not in scenario.controllers:
+        _cdpr.make_controller(scenario, controller)  # the library's InputError for the name
+    decision = _cdpr.preflight(scenario)
+    for line in decision["warnings"]:
+        _warnings.warn(f"{scenario.path}: {line}", PreflightWarning, stacklevel=2)
+    if decision["refused"]:
+        if preflight:
+            raise InputError(f"{scenario.path}: {decision['refusal']} (preflight=False runs it anyway)")
+        _warnings.warn(f"{scenario.path}: {decision['refusal']}; running anyway (preflight=False)",
+                       PreflightWarning, stacklevel=2)
     metrics_json, timeseries_csv = _cdpr.run_scenario(scenario, controller)
     return Run(metrics_json, timeseries_csv)

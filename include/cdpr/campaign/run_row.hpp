@@ -26,7 +26,8 @@ std::string runs_csv_header(const io::Campaign& campaign);
 std::size_t runs_csv_fields(const io::Campaign& campaign);
 
 //! Runs `run` and formats its row. Never throws for a run's own failure: a diverged run keeps its
-//! status, and an error building or running it becomes status "error" with its message. When
+//! status, an error building or running it becomes status "error" with its message, and a run
+//! the pre-flight check refuses (io::preflight_scenario) status "refused" with its reason. When
 //! `output` is given it receives the full run (for `--run K`).
 RunResult execute_run(const io::Campaign& campaign, std::size_t run,
                       io::RunOutput* output = nullptr);

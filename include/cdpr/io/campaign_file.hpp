@@ -42,6 +42,9 @@ class Campaign {
   std::uint64_t seed = 0;
   std::size_t samples = 1;
   std::vector<VaryRule> vary;
+  //! Run what the pre-flight check (io::preflight_scenario) refuses (`cdpr campaign --force`);
+  //! otherwise such a run is not simulated and its row has status `refused`.
+  bool force_preflight = false;
 
   std::size_t grid_size() const;  //!< product of the `values` list lengths (1 without any)
   std::size_t run_count() const { return grid_size() * samples * controllers.size(); }
