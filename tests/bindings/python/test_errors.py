@@ -42,7 +42,8 @@ def test_bad_scenario_dict_names_the_field(tmp_path):
 
 @pytest.mark.parametrize("pose, error", [
     ([1.0, 2.0, 3.0], ValueError),
-    (np.zeros((2, 6)), ValueError),
+    (np.zeros((2, 5)), ValueError),
+    (np.zeros((2, 6, 1)), ValueError),
     ([0, 0, float("nan"), 0, 0, 0], ValueError),
     ("123456", TypeError),
     (None, TypeError),
@@ -62,7 +63,7 @@ def test_bad_poses_raise(pose, error):
 def test_a_pose_on_a_drawing_point_raises_value_error():
     robot = cdpr.load_robot(str(STANDIN))
     # The platform placed so that attachment 1 sits on anchor 1: the kinematics refuse it.
-    anchor, attachment = robot.anchors[:, 0], robot.attachments[:, 0]
+    anchor, attachment = robot.anchors[0], robot.attachments[0]
     with pytest.raises(ValueError):
         robot.lengths(list(anchor - attachment) + [0, 0, 0])
 

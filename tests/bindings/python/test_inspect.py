@@ -42,8 +42,9 @@ def test_inspect_equals_the_cli_at_many_poses(cli, robot_path):
 @pytest.mark.parametrize("robot_path", [STANDIN, COGIRO], ids=["standin", "cogiro"])
 def test_model_queries_match_an_independent_numpy_model(robot_path):
     robot = cdpr.load_robot(str(robot_path))
-    anchors, attachments = robot.anchors, robot.attachments
-    assert anchors.shape == (3, robot.num_cables) and attachments.shape == (3, robot.num_cables)
+    # One row per cable, as the robot file lists them; the columns below for the matrix algebra.
+    assert robot.anchors.shape == (robot.num_cables, 3) and robot.attachments.shape == (robot.num_cables, 3)
+    anchors, attachments = robot.anchors.T, robot.attachments.T
     for x in poses(robot_path, count=6, seed=3):
         rot = rotation(x[3:])
         b_world = rot @ attachments
