@@ -15,6 +15,8 @@ set_target_properties(cdpr_python PROPERTIES
   OUTPUT_NAME _cdpr
   LIBRARY_OUTPUT_DIRECTORY ${CDPR_PYTHON_BUILD_DIR}/cdpr)
 target_link_libraries(cdpr_python PRIVATE cdpr::cdpr)
+# cdpr.__version__, the same text as `cdpr --version` (the CMake project version).
+target_compile_definitions(cdpr_python PRIVATE CDPR_VERSION="${PROJECT_VERSION}")
 set_target_properties(cdpr_python PROPERTIES CXX_VISIBILITY_PRESET hidden)
 cdpr_set_warnings(cdpr_python)
 

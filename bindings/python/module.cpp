@@ -4,6 +4,7 @@
 
 PYBIND11_MODULE(_cdpr, m) {
   m.doc() = "Native bindings of the cdpr library (use the package `cdpr`).";
+  m.attr("__version__") = CDPR_VERSION;
   cdpr::python::bind_errors(m);
   cdpr::python::bind_robot(m);
   cdpr::python::bind_scenario(m);

@@ -12,6 +12,7 @@ See docs/python.md for a walkthrough (including stepping a controller in your ow
 """
 import json as _json
 import os as _os
+import re as _re
 import warnings as _warnings
 
 import numpy as _np
@@ -20,11 +21,13 @@ from . import _cdpr
 from ._cdpr import (  # noqa: F401  (re-exported)
     Controller,
     InputError,
+    InputTypeError,
     Plant,
     Robot,
     Scenario,
     State,
     Trajectory,
+    __version__,
     capacity_margin,
     controller_names,
     import_caspr,
@@ -38,7 +41,7 @@ from ._cdpr import (  # noqa: F401  (re-exported)
 from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
-    "Controller", "InputError", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
+    "Controller", "InputError", "InputTypeError", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
     "capacity_margin", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
     "make_trajectory", "preflight", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
@@ -61,33 +64,60 @@ def _inspect(self, pose):
 Robot.inspect = _inspect
 
 
+# A number as a YAML 1.2 file writes it (what cdpr's loader reads as a number unquoted). PyYAML
+# follows YAML 1.1 and returns some of these as strings: 6.0e9 and 7e-04 need a "." and a sign
+# there. Such strings are passed on as the numbers they spell, exactly as the file loader reads
+# the same text in a file.
+_YAML12_NUMBER = _re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
+
+
+def _yaml_text(value, path):
+    """Flow-style YAML (JSON, but numeric strings unquoted and non-finite floats as .nan/.inf, for
+    the loader to name the field) of a dict of the fields of a file."""
+    if isinstance(value, dict):
+        return "{" + ", ".join(_json.dumps(str(k), ensure_ascii=False) + ": " + _yaml_text(v, f"{path}.{k}")
+                               for k, v in value.items()) + "}"
+    if isinstance(value, _np.ndarray):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_text(v, f"{path}[{i}]") for i, v in enumerate(value)) + "]"
+    if isinstance(value, _np.generic):
+        value = value.item()
+    if value is None or isinstance(value, bool):
+        return _json.dumps(value)
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if value != value:
+            return ".nan"
+        if value in (float("inf"), float("-inf")):
+            return ".inf" if value > 0 else "-.inf"
+        return repr(value)
+    if isinstance(value, str):
+        return value if _YAML12_NUMBER.fullmatch(value) else _json.dumps(value, ensure_ascii=False)
+    if isinstance(value, _os.PathLike):
+        return _json.dumps(_os.fspath(value), ensure_ascii=False)
+    raise InputError(f"{path}: got a {type(value).__name__}; expected a number, string, list or dict")
+
+
 def _text_of(data, what):
     if not isinstance(data, dict):
         raise TypeError(f"{what}: expected a dict, got {type(data).__name__}")
-    try:
-        # JSON is YAML: the file loaders validate a dict exactly as they validate a file.
-        return _json.dumps(data, allow_nan=False, default=_plain)
-    except (TypeError, ValueError) as e:
-        raise InputError(f"{what}: {e}") from None
-
-
-def _plain(value):
-    if isinstance(value, _np.ndarray):
-        return value.tolist()
-    if isinstance(value, _np.generic):
-        return value.item()
-    raise TypeError(f"Object of type {type(value).__name__} is not a number, string, list or dict")
+    # Flow YAML is read by the same loader as a file: a dict is validated exactly as a file.
+    return _yaml_text(data, what)
 
 
 def robot_from_dict(data, name="<dict>"):
-    """A robot from a dict with the fields of a robot file (docs/interfaces.md). Raises InputError
-    naming the field for bad content."""
+    """A robot from a dict with the fields of a robot file (docs/interfaces.md), e.g. what
+    yaml.safe_load gives for one (numeric strings such as PyYAML's "6.0e9" count as the numbers
+    they spell, as in the file). Raises InputError naming the field for bad content."""
     return _cdpr.parse_robot(_text_of(data, name), name)
 
 
 def scenario_from_dict(data, base_dir=".", name="<dict>"):
-    """A scenario from a dict with the fields of a scenario file; a relative `robot` path resolves
-    against base_dir. Raises InputError naming the field for bad content."""
+    """A scenario from a dict with the fields of a scenario file (e.g. yaml.safe_load of one,
+    numeric strings read as in the file); a relative `robot` path resolves against base_dir.
+    Raises InputError naming the field for bad content."""
     return _cdpr.parse_scenario(_text_of(data, name), name, _os.fspath(base_dir))
 
 
