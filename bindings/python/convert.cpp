@@ -84,11 +84,17 @@ VectorX to_vector(const py::handle& value, Eigen::Index size, const char* what) 
   }
   const char kind = raw.dtype().kind();
   if (raw.ndim() == 0) wrong_type(what, value, expected);
-  if (kind != 'i' && kind != 'u' && kind != 'f' && raw.ndim() == 1) {
+  const bool sequence = PyList_Check(value.ptr()) || PyTuple_Check(value.ptr());
+  if ((sequence || (kind != 'i' && kind != 'u' && kind != 'f')) && raw.ndim() == 1) {
     // Name the first element that is not a real number (or convert the object array's reals).
+    // The user's own items when they gave a list or tuple (a str, not numpy's str_; a bool,
+    // which numpy would have made an integer).
     VectorX out(raw.size());
-    for (py::ssize_t i = 0; i < raw.size(); ++i)
-      out[i] = real_of(raw[py::int_(i)], std::string(what) + "[" + std::to_string(i) + "]");
+    for (py::ssize_t i = 0; i < raw.size(); ++i) {
+      const py::object item = sequence ? py::reinterpret_borrow<py::sequence>(value)[i]
+                                       : py::object(raw[py::int_(i)]);
+      out[i] = real_of(item, std::string(what) + "[" + std::to_string(i) + "]");
+    }
     if (raw.size() != size)
       throw py::value_error(std::string(what) + ": expected shape (" + std::to_string(size) +
                             ",), got shape (" + std::to_string(raw.size()) + ",)");
