@@ -1,6 +1,7 @@
 #pragma once
 // The cdpr subcommands. Each returns the process exit status; errors propagate as exceptions and
 // main() turns them into one line on stderr.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,7 @@ int run_compare(const CompareArgs& args);
 struct ImportCasprArgs {
   std::string bodies, cables, out;
   std::string cable_set;  // empty: the cables file's default_cable_set
+  std::optional<double> tension_min;  // N, --tension-min: replaces every cable's force_min
 };
 int run_import_caspr(const ImportCasprArgs& args);
 
@@ -72,6 +74,7 @@ int run_campaign(const CampaignArgs& args);
 
 namespace cdpr::io {
 struct Scenario;
+struct PlausibilityWarning;
 }
 
 namespace cdpr::cli {
@@ -81,6 +84,9 @@ namespace cdpr::cli {
 //! and `force` is not set (the caller then exits with kExitBadInput without running anything).
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force);
+
+//! Prints each plausibility warning (io::plausibility_warnings) as "cdpr: warning: FILE: …".
+void print_plausibility_warnings(const std::vector<io::PlausibilityWarning>& warnings);
 
 //! Prints each sim::run_warnings line of a finished run as "cdpr: warning: FILE: CONTROLLER: …".
 void print_run_warnings(const std::string& scenario_file, const std::string& controller,

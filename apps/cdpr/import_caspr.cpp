@@ -10,7 +10,12 @@
 namespace cdpr::cli {
 
 int run_import_caspr(const ImportCasprArgs& args) {
-  const io::CasprModel model = io::load_caspr(args.bodies, args.cables, args.cable_set);
+  io::CasprModel model = io::load_caspr(args.bodies, args.cables, args.cable_set);
+  if (args.tension_min)
+    io::set_tension_min(model, *args.tension_min);
+  else
+    for (const std::string& warning : io::caspr_import_warnings(model, args.cables))
+      std::fprintf(stderr, "cdpr: warning: %s\n", warning.c_str());
   const std::string comment =
       "Imported by `cdpr import caspr` from a CASPR model (CASPR's model library:\n"
       "github.com/darwinlau/CASPR, data/model_config/models/SCDM/spatial_manipulators):\n"

@@ -4,6 +4,7 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/robot_file.hpp"
+#include "cdpr/io/plausibility.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {
@@ -12,6 +13,7 @@ int run_inspect(const InspectArgs& args) {
   PoseVector x;
   for (int i = 0; i < 6; ++i) x[i] = args.pose[static_cast<std::size_t>(i)];
   const model::RobotModel robot = io::load_robot(args.robot);
+  print_plausibility_warnings(io::plausibility_warnings(robot, args.robot));
   std::string json;
   try {
     json = io::inspect_json(robot, x);

@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
   cmd_caspr->add_option("--out", import_caspr.out, "robot file to write (YAML)")->required();
   cmd_caspr->add_option("--cable-set", import_caspr.cable_set,
                         "cable set id (default: the file's default_cable_set)");
+  cmd_caspr->add_option("--tension-min", import_caspr.tension_min,
+                        "N: every cable's lower tension limit (CASPR's force_min 0 leaves elastic "
+                        "cables slack)");
   bool cmp_no_replay = false;
   cmd_cmp->add_flag("--no-replay", cmp_no_replay, "do not write replay.html (the 3D replay page)");
 

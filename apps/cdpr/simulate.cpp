@@ -3,6 +3,7 @@
 #include <functional>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/plausibility.hpp"
 #include "cdpr/io/preflight_policy.hpp"
 #include "cdpr/io/qp_dump.hpp"
 #include "cdpr/io/replay.hpp"
@@ -13,8 +14,14 @@
 
 namespace cdpr::cli {
 
+void print_plausibility_warnings(const std::vector<io::PlausibilityWarning>& warnings) {
+  for (const io::PlausibilityWarning& w : warnings)
+    std::fprintf(stderr, "cdpr: warning: %s: %s\n", w.file.c_str(), w.message.c_str());
+}
+
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force) {
+  print_plausibility_warnings(io::plausibility_warnings(scenario));  // units first: they explain
   // The decision is the library's (io::preflight_scenario), shared with Python and campaigns;
   // the CLI only prints it.
   const io::PreflightDecision decision = io::preflight_scenario(scenario);

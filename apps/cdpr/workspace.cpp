@@ -10,6 +10,7 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/workspace_output.hpp"
+#include "cdpr/io/plausibility.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {
@@ -91,6 +92,7 @@ int run_workspace(const WorkspaceArgs& args) {
     throw InputError("--threads", std::to_string(args.threads), "0 (all) or more");
 
   const model::RobotModel robot = io::load_robot(args.robot);
+  print_plausibility_warnings(io::plausibility_warnings(robot, args.robot));
   const auto start = std::chrono::steady_clock::now();
   io::WorkspaceRun run{&robot, args.robot, settings,
                        analysis::analyse_workspace(robot, grid, settings)};

@@ -119,14 +119,22 @@ void bind_analysis(py::module_& m) {
       "volume (m^3). Releases the GIL while it runs.");
   m.def(
       "import_caspr",
-      [](const std::string& bodies, const std::string& cables, const std::string& cable_set) {
+      [](const std::string& bodies, const std::string& cables, const std::string& cable_set,
+         const py::handle& tension_min) {
         io::CasprModel imported = io::load_caspr(bodies, cables, cable_set);
-        return Robot{std::make_shared<const model::RobotModel>(std::move(imported.robot))};
+        if (!tension_min.is_none())
+          io::set_tension_min(imported, to_finite(tension_min, "tension_min"));
+        const std::vector<std::string> warnings = io::caspr_import_warnings(imported, cables);
+        return py::make_tuple(
+            Robot{std::make_shared<const model::RobotModel>(std::move(imported.robot))},
+            warnings);
       },
       py::arg("bodies"), py::arg("cables"), py::arg("cable_set") = "",
-      "A robot from a CASPR model (one rigid body): BODIES.xml, CABLES.xml and a cable set\n"
-      "(default: the file's default_cable_set), as `cdpr import caspr`. Raises InputError for a\n"
-      "model cdpr cannot represent.");
+      py::arg("tension_min") = py::none(),
+      "(robot, warnings) from a CASPR model (one rigid body): BODIES.xml, CABLES.xml and a cable\n"
+      "set (default: the file's default_cable_set), as `cdpr import caspr`; tension_min (N)\n"
+      "replaces every cable's lower limit (--tension-min). Raises InputError for a model cdpr\n"
+      "cannot represent.");
 }
 
 }  // namespace cdpr::python

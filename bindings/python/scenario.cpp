@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "cdpr/io/plausibility.hpp"
 #include "cdpr/io/scenario_limits.hpp"
 #include "cdpr/core/error.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -34,9 +35,26 @@ void check_planned_run(const Scenario& s, const char* what) {
                          what, s.data->path);
 }
 
+py::list as_list(const std::vector<io::PlausibilityWarning>& warnings) {
+  py::list out;
+  for (const io::PlausibilityWarning& w : warnings) out.append(py::make_tuple(w.file, w.message));
+  return out;
+}
+
 }  // namespace
 
 void bind_scenario(py::module_& m) {
+  m.def(
+      "plausibility_warnings",
+      [](const Scenario& s) { return as_list(io::plausibility_warnings(*s.data)); },
+      py::arg("scenario"),
+      "Likely unit slips (io::plausibility_warnings): a list of (file, message) pairs.");
+  m.def(
+      "plausibility_warnings",
+      [](const Robot& r, const std::string& file) {
+        return as_list(io::plausibility_warnings(*r.model, file));
+      },
+      py::arg("robot"), py::arg("file"));
   py::class_<Scenario>(m, "Scenario",
                        "A scenario (scenario file, docs/interfaces.md). The properties below edit\n"
                        "it in place; controllers, plants and runs made afterwards see the edits.")

@@ -3,6 +3,8 @@
 
 #include <tinyxml2.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -134,6 +136,37 @@ struct Body {
   Matrix3 inertia_com = Matrix3::Identity();
 };
 
+std::string matrix_text(const Matrix3& m) {
+  std::string s = "[";
+  for (int r = 0; r < 3; ++r)
+    s += std::string(r ? "; " : "") + format_number(m(r, 0)) + " " + format_number(m(r, 1)) + " " +
+         format_number(m(r, 2));
+  return s + "]";
+}
+
+// The inertia about the CoM that ref="joint" implies must be one (positive definite, as RobotModel
+// requires). Refused here, naming what the user wrote and what was computed from it: the numbers
+// of the shifted matrix appear nowhere in the file.
+void check_shifted_inertia(const Body& body, const Matrix3& about_joint,
+                           const XMLElement* element, const Where& where) {
+  const Matrix3& shifted = body.inertia_com;
+  if (!shifted.allFinite()) return;  // RobotModel names non-finite values
+  const double scale = std::max(shifted.cwiseAbs().maxCoeff(), about_joint.cwiseAbs().maxCoeff());
+  const Eigen::SelfAdjointEigenSolver<Matrix3> eigen(shifted, Eigen::EigenvaluesOnly);
+  const double smallest = eigen.eigenvalues().minCoeff();
+  if (smallest > 1e-12 * scale) return;
+  refuse(where, element,
+         "the inertia about the joint (ref=\"joint\") " + matrix_text(about_joint) + " kg*m^2, " +
+             "shifted to the CoM by the parallel-axis theorem with mass " +
+             format_number(body.mass) + " kg and com_location [" + format_number(body.com[0]) +
+             " " + format_number(body.com[1]) + " " + format_number(body.com[2]) +
+             "] m, gives I_com = I_joint - m*(|c|^2*1 - c*c^T) = " + matrix_text(shifted) +
+             " (smallest eigenvalue " + format_number(smallest) + ")",
+         "an inertia about the joint at least the mass's own moment m*(|c|^2*1 - c*c^T) about it, "
+         "so that the inertia about the CoM is positive definite (or ref=\"com\" if the values "
+         "are about the CoM)");
+}
+
 Body read_body(const std::string& text, const std::string& file) {
   XMLDocument doc;
   parse_document(doc, text, file);
@@ -206,6 +239,7 @@ Body read_body(const std::string& text, const std::string& file) {
     const Vector3& c = body.com;
     body.inertia_com =
         i_ref - body.mass * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
+    check_shifted_inertia(body, i_ref, inertia, inertia_where);
   } else {
     refuse({file, inertia_where.path + "@ref"}, inertia, shown(ref), "com or joint");
   }

@@ -17,7 +17,24 @@ import warnings as _warnings
 
 import numpy as _np
 
-from . import _cdpr
+try:
+    from . import _cdpr
+except ImportError as _error:
+    # Without the native half Python would only say "partially initialized module (circular
+    # import)": say what is missing and how to make it.
+    _here = _os.path.dirname(_os.path.abspath(__file__))
+    _built = [f for f in _os.listdir(_here) if f.startswith("_cdpr.") and not f.endswith(".pyi")]
+    if not _built:
+        raise ImportError(
+            f"cdpr: the native module cdpr._cdpr is not built in {_here}: build it with "
+            "`cmake --build build --target cdpr_python` (needs pybind11-dev and python3-dev; "
+            "scripts/paper-study.sh and scripts/build.sh build it), see docs/python.md") from None
+    import sys as _sys
+    raise ImportError(
+        f"cdpr: {_os.path.join(_here, _built[0])} does not load in this Python "
+        f"({_sys.executable}, {_sys.version.split()[0]}): {_error}. It is built for the "
+        "interpreter CMake found (Debian's /usr/bin/python3 by default; -DPython3_EXECUTABLE=... "
+        "picks another), see docs/python.md") from None
 from ._cdpr import (  # noqa: F401  (re-exported)
     Controller,
     InputError,
@@ -30,9 +47,6 @@ from ._cdpr import (  # noqa: F401  (re-exported)
     __version__,
     capacity_margin,
     controller_names,
-    import_caspr,
-    load_robot,
-    load_scenario,
     make_controller,
     make_plant,
     make_trajectory,
@@ -41,7 +55,7 @@ from ._cdpr import (  # noqa: F401  (re-exported)
 from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
-    "Controller", "InputError", "InputTypeError", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
+    "Controller", "InputError", "InputTypeError", "PlausibilityWarning", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
     "capacity_margin", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
     "make_trajectory", "preflight", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
@@ -107,18 +121,63 @@ def _text_of(data, what):
     return _yaml_text(data, what)
 
 
+class PlausibilityWarning(UserWarning):
+    """A legal value that is most likely a unit slip (a frame of kilometres, a yaw of 30 rad): the
+    CLI's `cdpr: warning: FILE: FIELD: ... (did you mean ...?)` lines."""
+
+
+def _warn_plausibility(pairs):
+    for file, message in pairs:
+        _warnings.warn(f"{file}: {message}", PlausibilityWarning, stacklevel=3)
+
+
+def _checked_robot(robot, file):
+    _warn_plausibility(_cdpr.plausibility_warnings(robot, file))
+    return robot
+
+
+def _checked_scenario(scenario):
+    _warn_plausibility(_cdpr.plausibility_warnings(scenario))
+    return scenario
+
+
+def load_robot(path):
+    """Loads a robot file (YAML). Raises InputError for a bad file; likely unit slips (a frame in
+    millimetres, ...) are issued as PlausibilityWarning."""
+    path = _os.fspath(path)
+    return _checked_robot(_cdpr.load_robot(path), path)
+
+
+def load_scenario(path):
+    """Loads a scenario file (YAML). Raises InputError for a bad file; likely unit slips (angles in
+    degrees, a robot in millimetres) are issued as PlausibilityWarning."""
+    return _checked_scenario(_cdpr.load_scenario(_os.fspath(path)))
+
+
+def import_caspr(bodies, cables, cable_set="", tension_min=None):
+    """A robot from a CASPR model (BODIES.xml, CABLES.xml, a cable set; default the file's
+    default_cable_set), as `cdpr import caspr`. tension_min (N) replaces every cable's lower
+    limit, as --tension-min (CASPR's force_min 0 makes an elastic cable start slack). Raises
+    InputError for a model cdpr cannot represent."""
+    robot, notes = _cdpr.import_caspr(_os.fspath(bodies), _os.fspath(cables), cable_set,
+                                      tension_min=tension_min)
+    for line in notes:  # "CABLES.xml: ...: force_min: 0 N ... (did you mean ...?)"
+        _warnings.warn(line, PlausibilityWarning, stacklevel=2)
+    return _checked_robot(robot, _os.fspath(cables))
+
+
 def robot_from_dict(data, name="<dict>"):
     """A robot from a dict with the fields of a robot file (docs/interfaces.md), e.g. what
     yaml.safe_load gives for one (numeric strings such as PyYAML's "6.0e9" count as the numbers
     they spell, as in the file). Raises InputError naming the field for bad content."""
-    return _cdpr.parse_robot(_text_of(data, name), name)
+    return _checked_robot(_cdpr.parse_robot(_text_of(data, name), name), name)
 
 
 def scenario_from_dict(data, base_dir=".", name="<dict>"):
     """A scenario from a dict with the fields of a scenario file (e.g. yaml.safe_load of one,
     numeric strings read as in the file); a relative `robot` path resolves against base_dir.
     Raises InputError naming the field for bad content."""
-    return _cdpr.parse_scenario(_text_of(data, name), name, _os.fspath(base_dir))
+    return _checked_scenario(_cdpr.parse_scenario(_text_of(data, name), name, _os.fspath(base_dir)))
 
 
 class Run:

@@ -22,6 +22,7 @@
 //! than cable_ideal, a missing cable set, a `unit`/`units` attribute that is not SI, numbers that
 //! are not finite, and anything RobotModel refuses (fewer than 6 cables, bad inertia, ...).
 #include <string>
+#include <vector>
 
 #include "cdpr/model/robot_model.hpp"
 
@@ -38,5 +39,20 @@ CasprModel parse_caspr(const std::string& bodies_xml, const std::string& bodies_
                        const std::string& cable_set = {});
 CasprModel load_caspr(const std::string& bodies_path, const std::string& cables_path,
                       const std::string& cable_set = {});
+
+}  // namespace cdpr::io
+
+namespace cdpr::io {
+
+//! What an imported model probably needs a look at, one line each "FIELD: VALUE … (did you mean
+//! …?)" (the cables file's): a cable with force_min ≤ 0 (CASPR's force_min 0 becomes τmin = 0:
+//! static tensions put cables at exactly 0 N and an elastic plant starts slack). Empty once
+//! set_tension_min() has replaced the limits.
+std::vector<std::string> caspr_import_warnings(const CasprModel& model,
+                                               const std::string& cables_file);
+
+//! Sets every cable's lower tension limit to `tension_min` (N; `cdpr import caspr --tension-min`).
+//! Throws InputError("--tension-min", …) unless 0 ≤ tension_min < every cable's tension_max.
+void set_tension_min(CasprModel& model, double tension_min);
 
 }  // namespace cdpr::io
