@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -136,11 +137,18 @@ struct Body {
   Matrix3 inertia_com = Matrix3::Identity();
 };
 
-std::string matrix_text(const Matrix3& m) {
+// `digits` significant digits: 10 give back what a user typed, 6 are enough for a derived value.
+std::string digits_text(double value, int digits) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return text;
+}
+
+std::string matrix_text(const Matrix3& m, int digits) {
   std::string s = "[";
   for (int r = 0; r < 3; ++r)
-    s += std::string(r ? "; " : "") + format_number(m(r, 0)) + " " + format_number(m(r, 1)) + " " +
-         format_number(m(r, 2));
+    s += std::string(r ? "; " : "") + digits_text(m(r, 0), digits) + " " +
+         digits_text(m(r, 1), digits) + " " + digits_text(m(r, 2), digits);
   return s + "]";
 }
 
@@ -156,12 +164,13 @@ void check_shifted_inertia(const Body& body, const Matrix3& about_joint,
   const double smallest = eigen.eigenvalues().minCoeff();
   if (smallest > 1e-12 * scale) return;
   refuse(where, element,
-         "the inertia about the joint (ref=\"joint\") " + matrix_text(about_joint) + " kg*m^2, " +
+         "the inertia about the joint (ref=\"joint\") " + matrix_text(about_joint, 10) +
+             " kg*m^2, " +
              "shifted to the CoM by the parallel-axis theorem with mass " +
              format_number(body.mass) + " kg and com_location [" + format_number(body.com[0]) +
              " " + format_number(body.com[1]) + " " + format_number(body.com[2]) +
-             "] m, gives I_com = I_joint - m*(|c|^2*1 - c*c^T) = " + matrix_text(shifted) +
-             " (smallest eigenvalue " + format_number(smallest) + ")",
+             "] m, gives I_com = I_joint - m*(|c|^2*1 - c*c^T) = " + matrix_text(shifted, 6) +
+             " kg*m^2 (smallest eigenvalue " + digits_text(smallest, 6) + ")",
          "an inertia about the joint at least the mass's own moment m*(|c|^2*1 - c*c^T) about it, "
          "so that the inertia about the CoM is positive definite (or ref=\"com\" if the values "
          "are about the CoM)");
