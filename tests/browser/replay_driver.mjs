@@ -29,10 +29,48 @@ browser.stderr.on('data', (chunk) => { chromiumLog = (chromiumLog + chunk).slice
 browser.on('exit', (code) => fail('chromium exited early (' + code + '): ' + chromiumLog));
 const killTimer = setTimeout(() => fail('timed out'), 150000);
 
-function fail(message) {
+// Ends Chromium and waits until it has exited: SIGTERM, up to 20 s (a loaded 2-core machine can
+// be slow to shut it down), then SIGKILL and wait for the exit itself. Only then may its profile
+// folder go: removing it while Chromium still writes there races (ENOTEMPTY on Default/).
+async function stopBrowser() {
+  if (browser.exitCode !== null || browser.signalCode !== null) return;
+  const exited = new Promise((ok) => browser.once('exit', ok));
+  browser.kill('SIGTERM');
+  const timer = new Promise((ok) => setTimeout(() => ok('timeout'), 20000));
+  if (await Promise.race([exited, timer]) === 'timeout') {
+    browser.kill('SIGKILL');
+    await exited;
+  }
+}
+
+// Removes the profile, retrying: Chromium's helper processes (GPU, renderer, crashpad) can outlive
+// the browser process for a moment and still write there. A folder that will not go is a warning
+// (a leftover temporary folder), not a failure of the page under test.
+async function removeProfile() {
+  for (let attempt = 1; ; ++attempt) {
+    try {
+      rmSync(profile, { recursive: true, force: true, maxRetries: 10, retryDelay: 100 });
+      return;
+    } catch (error) {
+      if (attempt >= 10) {
+        console.error('replay_driver: warning: could not remove ' + profile + ': ' + error.message);
+        return;
+      }
+      await new Promise((ok) => setTimeout(ok, 500));
+    }
+  }
+}
+
+let failing = false;
+// Never resolves: the process exits once Chromium is stopped and its profile removed, so a caller
+// that awaits it (`await fail(...)`) goes no further.
+async function fail(message) {
+  if (failing) return new Promise(() => {});
+  failing = true;
   console.error('replay_driver: ' + message);
-  browser.kill('SIGKILL');
-  rmSync(profile, { recursive: true, force: true });
+  browser.removeAllListeners('exit');
+  await stopBrowser();
+  await removeProfile();
   process.exit(1);
 }
 
@@ -75,7 +113,7 @@ function send(method, params = {}, toBrowser = false) {
 }
 const { targetInfos } = await send('Target.getTargets', {}, true);
 const pageTarget = targetInfos.find((t) => t.type === 'page');
-if (!pageTarget) fail('no page target');
+if (!pageTarget) await fail('no page target');
 session = (await send('Target.attachToTarget', { targetId: pageTarget.targetId, flatten: true }, true)).sessionId;
 async function evaluate(expression) {
   const r = await send('Runtime.evaluate', { expression, returnByValue: true, awaitPromise: true });
@@ -94,7 +132,7 @@ async function waitForState(asked) {
     }
     await sleep(25);
   }
-  fail('#cdpr-state never showed t = ' + asked);
+  return fail('#cdpr-state never showed t = ' + asked);
 }
 // Two animation frames: the WebGL view has drawn what the state says.
 const framesDrawn = `new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(() => ok(true))))`;
@@ -126,7 +164,5 @@ await sleep(200);  // late errors (a failing frame) still count
 writeFileSync(outPath, JSON.stringify({ states, problems, page }, null, 1));
 clearTimeout(killTimer);
 browser.removeAllListeners('exit');
-const exited = new Promise((ok) => { browser.on('exit', ok); setTimeout(ok, 3000); });
-browser.kill('SIGTERM');
-await exited;
-rmSync(profile, { recursive: true, force: true });
+await stopBrowser();
+await removeProfile();

@@ -69,7 +69,7 @@ class ReplayPageInBrowser(unittest.TestCase):
         subprocess.run([NODE,
                         os.path.join(SOURCE, "tests", "browser", "replay_driver.mjs"), CHROMIUM,
                         cls.page_path, cls.result_path, os.path.join(cls.work, "shot"), *INSTANTS],
-                       check=True, timeout=170)
+                       check=True, timeout=240)  # the driver's 150 s + stopping Chromium
         with open(cls.result_path) as f:
             cls.browser = json.load(f)
         cls.t, cls.pose = read_timeseries(os.path.join(cls.out, "pid_plus", "timeseries.csv"))
