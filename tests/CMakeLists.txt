@@ -109,6 +109,12 @@ if(CDPR_BUILD_APPS)
   set_tests_properties(replay_page_browser PROPERTIES
     ENVIRONMENT "CDPR_CHROMIUM=${CDPR_CHROMIUM};CDPR_NODE=${CDPR_NODE};MPLBACKEND=Agg"
     LABELS "browser;slow" TIMEOUT 300)
+  # The driver's cleanup against a stand-in browser slow to exit (no Chromium needed).
+  add_test(NAME replay_driver_cleanup
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/replay_driver_cleanup_test.py
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_driver_cleanup)
+  set_tests_properties(replay_driver_cleanup PROPERTIES
+    ENVIRONMENT "CDPR_NODE=${CDPR_NODE}" LABELS "browser" TIMEOUT 180)
 endif()
 
 # The Python module `cdpr` (bindings/python): pytest cross-checks against the CLI, and the

@@ -36,8 +36,11 @@ async function stopBrowser() {
   if (browser.exitCode !== null || browser.signalCode !== null) return;
   const exited = new Promise((ok) => browser.once('exit', ok));
   browser.kill('SIGTERM');
-  const timer = new Promise((ok) => setTimeout(() => ok('timeout'), 20000));
-  if (await Promise.race([exited, timer]) === 'timeout') {
+  let timer;
+  const late = new Promise((ok) => { timer = setTimeout(() => ok('late'), 20000); });
+  const outcome = await Promise.race([exited, late]);
+  clearTimeout(timer);  // else it alone keeps node running for 20 s
+  if (outcome === 'late') {
     browser.kill('SIGKILL');
     await exited;
   }
