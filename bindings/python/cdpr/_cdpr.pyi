@@ -1,14 +1,21 @@
 """Type stubs of the native module cdpr._cdpr (use the package `cdpr`). SI units: m, rad, s, N."""
-from typing import Sequence, Union
+from typing import Any, Sequence, Union, overload
 
 import numpy as np
 import numpy.typing as npt
 
 ArrayLike6 = Union[Sequence[float], npt.NDArray[np.float64]]
+# One pose (6,) or a batch of poses over a leading axis (k, 6).
+Poses = Union[Sequence[float], Sequence[Sequence[float]], npt.NDArray[np.float64]]
 Array = npt.NDArray[np.float64]
+
+__version__: str  # the CMake project version, as `cdpr --version`
 
 class InputError(ValueError):
     """Bad input (file, field, value, expectation): the CLI's one-line message."""
+
+class InputTypeError(InputError, TypeError):
+    """A value of the wrong type (a string, a complex number, a bool where a number belongs)."""
 
 class Robot:
     name: str
@@ -17,25 +24,25 @@ class Robot:
     gravity: float  # m/s²
     tension_min: Array  # N, (m,)
     tension_max: Array  # N, (m,)
-    anchors: Array  # drawing points, world frame, m, (3, m)
-    attachments: Array  # attachment points, platform frame, m, (3, m)
+    anchors: Array  # drawing points, world frame, m, (m, 3): one row per cable, as in the file
+    attachments: Array  # attachment points, platform frame, m, (m, 3)
     def inspect(self, pose: ArrayLike6) -> dict:
         """`cdpr inspect` at pose [x y z roll pitch yaw] (m, rad); arrays as numpy arrays."""
     def inspect_json(self, pose: ArrayLike6) -> str: ...
-    def lengths(self, pose: ArrayLike6) -> Array:
-        """Cable lengths, m, (m,)."""
-    def unit_vectors(self, pose: ArrayLike6) -> Array:
-        """Attachment → drawing point unit vectors, world frame, (3, m)."""
-    def wrench_matrix(self, pose: ArrayLike6) -> Array:
-        """W(x), (6, m): the platform wrench of tensions τ is W·τ (N, N·m)."""
-    def mass_matrix(self, pose: ArrayLike6) -> Array:
-        """M(x) about the reference point, world frame, (6, 6)."""
+    def lengths(self, pose: Poses) -> Array:
+        """Cable lengths, m, (m,); of a (k, 6) batch of poses, (k, m)."""
+    def unit_vectors(self, pose: Poses) -> Array:
+        """Attachment → drawing point unit vectors, world frame, (3, m) (the top of W); batch (k, 3, m)."""
+    def wrench_matrix(self, pose: Poses) -> Array:
+        """W(x), (6, m): the platform wrench of tensions τ is W·τ (N, N·m); batch (k, 6, m)."""
+    def mass_matrix(self, pose: Poses) -> Array:
+        """M(x) about the reference point, world frame, (6, 6); batch (k, 6, 6)."""
     def coriolis_matrix(self, pose: ArrayLike6, twist: ArrayLike6) -> Array:
         """C(x, ẋ), (6, 6); twist [ṗ; ω] in m/s, rad/s."""
     def coriolis_wrench(self, pose: ArrayLike6, twist: ArrayLike6) -> Array:
         """C(x, ẋ)·ẋ, N and N·m, (6,)."""
-    def gravity_wrench(self, pose: ArrayLike6) -> Array:
-        """g(x), N and N·m, (6,)."""
+    def gravity_wrench(self, pose: Poses) -> Array:
+        """g(x), N and N·m, (6,); batch (k, 6)."""
     def static_tensions(self, pose: ArrayLike6) -> tuple[Array, str]:
         """Tensions (N, (m,)) holding the platform at rest, and the distributor's case."""
 
@@ -46,12 +53,12 @@ class Scenario:
     controllers: list[str]
     has_plant: bool
     control_period: float  # s
-    duration: float  # s, editable
-    substeps: int  # editable
+    duration: float  # s, editable (at most 1e6 control samples, as in a file)
+    substeps: int  # editable, 1 to 1000000
     start: Array  # pose, editable
     goal: Array  # pose, editable
     hold: float  # s, editable
-    mpc_horizon: int | None  # editable when the scenario has an MPC
+    mpc_horizon: int | None  # editable when the scenario has an MPC, within the file's limits
     def copy(self) -> Scenario: ...
 
 class State:
@@ -96,6 +103,12 @@ def make_trajectory(scenario: Scenario) -> Trajectory: ...
 def make_controller(scenario: Scenario, name: str) -> Controller: ...
 def make_plant(scenario: Scenario) -> Plant: ...
 def run_scenario(scenario: Scenario, controller: str) -> tuple[str, str]: ...
+def preflight(scenario: Scenario) -> dict:
+    """{'refused', 'refusal', 'warnings', 'summary'}: the pre-flight check of every entry point."""
+@overload
+def plausibility_warnings(scenario: Scenario) -> list[tuple[str, str]]: ...
+@overload
+def plausibility_warnings(robot: Robot, file: str) -> list[tuple[str, str]]: ...
 def controller_names() -> list[str]: ...
 
 def capacity_margin(robot: Robot, pose: npt.ArrayLike, moment_length: float = 1.0,
@@ -108,5 +121,6 @@ def workspace(robot: Robot, box: npt.ArrayLike, step: float,
     """The workspace grid of `cdpr workspace`: pose (n, 6), feasible, capacity_margin (N),
     min_static_tension, max_static_tension (N) in workspace.csv's order; poses, feasible_count,
     volume (m^3)."""
-def import_caspr(bodies: str, cables: str, cable_set: str = "") -> Robot:
-    """A robot from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""
+def import_caspr(bodies: str, cables: str, cable_set: str = "",
+                 tension_min: float | None = None) -> tuple[Robot, list[str]]:
+    """(robot, warnings) from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""
