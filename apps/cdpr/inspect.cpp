@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "cdpr/core/error.hpp"
-#include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/plausibility.hpp"
+#include "cdpr/io/robot_file.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {

@@ -29,8 +29,8 @@ bool preflight_allows_run(const io::Scenario& scenario, const std::string& scena
     std::fprintf(stderr, "cdpr: warning: %s: %s\n", scenario_file.c_str(), warning.c_str());
   if (!decision.refused) return true;
   if (force) {
-    std::fprintf(stderr, "cdpr: warning: %s: %s; running anyway (--force)\n",
-                 scenario_file.c_str(), decision.refusal.c_str());
+    std::fprintf(stderr, "cdpr: warning: %s: %s; running anyway (--force)\n", scenario_file.c_str(),
+                 decision.refusal.c_str());
     return true;
   }
   std::fprintf(stderr, "cdpr: %s: %s (--force runs it anyway)\n", scenario_file.c_str(),

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/plausibility.hpp"
 #include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/workspace_output.hpp"
-#include "cdpr/io/plausibility.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {

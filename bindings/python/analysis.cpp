@@ -126,8 +126,7 @@ void bind_analysis(py::module_& m) {
           io::set_tension_min(imported, to_finite(tension_min, "tension_min"));
         const std::vector<std::string> warnings = io::caspr_import_warnings(imported, cables);
         return py::make_tuple(
-            Robot{std::make_shared<const model::RobotModel>(std::move(imported.robot))},
-            warnings);
+            Robot{std::make_shared<const model::RobotModel>(std::move(imported.robot))}, warnings);
       },
       py::arg("bodies"), py::arg("cables"), py::arg("cable_set") = "",
       py::arg("tension_min") = py::none(),

@@ -18,7 +18,8 @@ std::string type_name(const py::handle& value) {
 // How a rejected value shows in a message: short, and never 400 digits.
 std::string shown(const py::handle& value) {
   std::string text = py::repr(value);
-  if (text.size() > 40) text = text.substr(0, 20) + "…(" + std::to_string(text.size()) + " characters)";
+  if (text.size() > 40)
+    text = text.substr(0, 20) + "…(" + std::to_string(text.size()) + " characters)";
   return text;
 }
 
@@ -36,9 +37,9 @@ const char* const kReal = "a real number (int, float or a numpy integer/floating
 double real_of(const py::handle& item, const std::string& field) {
   static const py::object numpy_integer = py::module_::import("numpy").attr("integer");
   static const py::object numpy_floating = py::module_::import("numpy").attr("floating");
-  if (PyBool_Check(item.ptr()) || !(PyLong_Check(item.ptr()) || PyFloat_Check(item.ptr()) ||
-                                    py::isinstance(item, numpy_integer) ||
-                                    py::isinstance(item, numpy_floating)))
+  if (PyBool_Check(item.ptr()) ||
+      !(PyLong_Check(item.ptr()) || PyFloat_Check(item.ptr()) ||
+        py::isinstance(item, numpy_integer) || py::isinstance(item, numpy_floating)))
     wrong_type(field, item, kReal);
   double v = 0.0;
   if (PyLong_Check(item.ptr())) {
@@ -91,8 +92,8 @@ VectorX to_vector(const py::handle& value, Eigen::Index size, const char* what) 
     // which numpy would have made an integer).
     VectorX out(raw.size());
     for (py::ssize_t i = 0; i < raw.size(); ++i) {
-      const py::object item = sequence ? py::reinterpret_borrow<py::sequence>(value)[i]
-                                       : py::object(raw[py::int_(i)]);
+      const py::object item =
+          sequence ? py::reinterpret_borrow<py::sequence>(value)[i] : py::object(raw[py::int_(i)]);
       out[i] = real_of(item, std::string(what) + "[" + std::to_string(i) + "]");
     }
     if (raw.size() != size)
@@ -137,7 +138,8 @@ long long to_integer(const py::handle& value, const char* what) {
         py::isinstance(value, py::module_::import("numpy").attr("integer"))))
     wrong_type(what, value, "an integer");
   int overflow = 0;
-  const long long v = PyLong_AsLongLongAndOverflow(py::int_(py::reinterpret_borrow<py::object>(value)).ptr(), &overflow);
+  const long long v = PyLong_AsLongLongAndOverflow(
+      py::int_(py::reinterpret_borrow<py::object>(value)).ptr(), &overflow);
   if (overflow != 0) throw InputError(what, shown(value), "an integer within ±9.2e18");
   return v;
 }

@@ -76,9 +76,9 @@ bool is_pose_batch(const py::handle& x) {
   // A list of lists (or tuples): a batch when its first item is itself a sequence.
   if (!py::isinstance<py::list>(x) && !py::isinstance<py::tuple>(x)) return false;
   const py::sequence items = py::reinterpret_borrow<py::sequence>(x);
-  return py::len(items) > 0 && (py::isinstance<py::list>(items[0]) ||
-                                py::isinstance<py::tuple>(items[0]) ||
-                                py::isinstance<py::array>(items[0]));
+  return py::len(items) > 0 &&
+         (py::isinstance<py::list>(items[0]) || py::isinstance<py::tuple>(items[0]) ||
+          py::isinstance<py::array>(items[0]));
 }
 
 // `one(pose)` (an Eigen vector or matrix) at one pose, or stacked over the leading axis of a
@@ -165,8 +165,7 @@ void bind_robot(py::module_& m) {
       .def(
           "unit_vectors",
           [](const Robot& r, const py::handle& x) {
-            return over_poses(x,
-                              [&](const PoseVector& p) { return cables_at(r, p).unit_vectors; });
+            return over_poses(x, [&](const PoseVector& p) { return cables_at(r, p).unit_vectors; });
           },
           py::arg("pose"),
           "Unit vectors from attachment to drawing point, world frame, (3, m) (the top of W);\n"

@@ -2,9 +2,9 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "cdpr/core/error.hpp"
 #include "cdpr/io/plausibility.hpp"
 #include "cdpr/io/scenario_limits.hpp"
-#include "cdpr/core/error.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "convert.hpp"
 
@@ -126,7 +126,8 @@ void bind_scenario(py::module_& m) {
           "hold", [](const Scenario& s) { return s.data->trajectory.hold; },
           [](Scenario& s, const py::handle& v) {
             const double h = to_finite(v, "hold");
-            if (h < 0.0) throw InputError("hold", format_number(h), "a number >= 0 (s)", s.data->path);
+            if (h < 0.0)
+              throw InputError("hold", format_number(h), "a number >= 0 (s)", s.data->path);
             io::Scenario before = *s.data;
             edit_line(s, "hold").trajectory.hold = h;
             try {

@@ -6,8 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string_view>
@@ -155,8 +155,8 @@ std::string matrix_text(const Matrix3& m, int digits) {
 // The inertia about the CoM that ref="joint" implies must be one (positive definite, as RobotModel
 // requires). Refused here, naming what the user wrote and what was computed from it: the numbers
 // of the shifted matrix appear nowhere in the file.
-void check_shifted_inertia(const Body& body, const Matrix3& about_joint,
-                           const XMLElement* element, const Where& where) {
+void check_shifted_inertia(const Body& body, const Matrix3& about_joint, const XMLElement* element,
+                           const Where& where) {
   const Matrix3& shifted = body.inertia_com;
   if (!shifted.allFinite()) return;  // RobotModel names non-finite values
   const double scale = std::max(shifted.cwiseAbs().maxCoeff(), about_joint.cwiseAbs().maxCoeff());
@@ -165,8 +165,7 @@ void check_shifted_inertia(const Body& body, const Matrix3& about_joint,
   if (smallest > 1e-12 * scale) return;
   refuse(where, element,
          "the inertia about the joint (ref=\"joint\") " + matrix_text(about_joint, 10) +
-             " kg*m^2, " +
-             "shifted to the CoM by the parallel-axis theorem with mass " +
+             " kg*m^2, " + "shifted to the CoM by the parallel-axis theorem with mass " +
              format_number(body.mass) + " kg and com_location [" + format_number(body.com[0]) +
              " " + format_number(body.com[1]) + " " + format_number(body.com[2]) +
              "] m, gives I_com = I_joint - m*(|c|^2*1 - c*c^T) = " + matrix_text(shifted, 6) +

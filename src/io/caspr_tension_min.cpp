@@ -20,9 +20,9 @@ std::vector<std::string> caspr_import_warnings(const CasprModel& model,
       ++unloaded;
     }
   if (unloaded > 0)
-    out.push_back(cables_file + ": cable set \"" + model.cable_set + "\": force_min: " +
-                  format_number(lowest) + " N for " + std::to_string(unloaded) + " of " +
-                  std::to_string(model.robot.cables.size()) +
+    out.push_back(cables_file + ": cable set \"" + model.cable_set +
+                  "\": force_min: " + format_number(lowest) + " N for " + std::to_string(unloaded) +
+                  " of " + std::to_string(model.robot.cables.size()) +
                   " cables becomes tension.min: static tensions then put cables at exactly " +
                   format_number(lowest) +
                   " N and an elastic plant (plant.cables) starts slack (did you mean a positive "

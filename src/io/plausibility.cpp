@@ -10,9 +10,9 @@ namespace cdpr::io {
 
 namespace {
 
-constexpr double kMaxFrameSize = 1000.0;      // m: beyond it, probably millimetres
-constexpr double kMaxPlatformSize = 100.0;    // m
-constexpr double kSteelDensity = 7850.0;      // kg/m³
+constexpr double kMaxFrameSize = 1000.0;    // m: beyond it, probably millimetres
+constexpr double kMaxPlatformSize = 100.0;  // m
+constexpr double kSteelDensity = 7850.0;    // kg/m³
 constexpr const char* kAngleNames[] = {"roll", "pitch", "yaw"};
 
 std::string short_text(double value) {
@@ -32,8 +32,8 @@ void check_pose_angles(const PoseVector& pose, const std::string& field, const s
   for (int k = 0; k < 3; ++k) {
     const double angle = pose[3 + k];
     if (!(std::abs(angle) > std::numbers::pi)) continue;
-    out.push_back({file, field + "[" + std::to_string(3 + k) + "] (" + kAngleNames[k] + "): " +
-                             short_text(angle) +
+    out.push_back({file, field + "[" + std::to_string(3 + k) + "] (" + kAngleNames[k] +
+                             "): " + short_text(angle) +
                              " rad is beyond ±π (did you mean degrees? " + short_text(angle) +
                              "° = " + short_text(angle * std::numbers::pi / 180.0) + " rad)"});
   }
@@ -64,7 +64,8 @@ std::vector<PlausibilityWarning> plausibility_warnings(const model::RobotModel& 
 }
 
 std::vector<PlausibilityWarning> plausibility_warnings(const Scenario& scenario) {
-  std::vector<PlausibilityWarning> out = plausibility_warnings(*scenario.robot, scenario.robot_path);
+  std::vector<PlausibilityWarning> out =
+      plausibility_warnings(*scenario.robot, scenario.robot_path);
   const std::string& file = scenario.path;
   if (!scenario.waypoints.empty()) {
     for (std::size_t i = 0; i < scenario.waypoints.size(); ++i)

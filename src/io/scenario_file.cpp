@@ -278,7 +278,8 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
       path, file);
   control::MpcSettings s;
   const long long max_horizon = max_mpc_horizon(static_cast<int>(cables));
-  const std::string horizon_text = mpc_horizon_expectation(static_cast<int>(cables));  // shared with Python's setter
+  const std::string horizon_text =
+      mpc_horizon_expectation(static_cast<int>(cables));  // shared with Python's setter
   const YAML::Node horizon = require(node, "horizon", path, file, horizon_text);
   const std::string horizon_field = child_path(path, "horizon");
   long long steps = 0;

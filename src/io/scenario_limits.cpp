@@ -32,8 +32,7 @@ std::string mpc_horizon_expectation(int cables) {
   // the pose one step ahead does not depend on τ₀, so a 1-step horizon cannot act on the pose.
   return "an integer in [" + std::to_string(kMinHorizon) + ", " +
          std::to_string(max_mpc_horizon(cables)) + "] (steps; at least " +
-         std::to_string(kMinHorizon) +
-         " so that the tensions act on a predicted pose, at most " +
+         std::to_string(kMinHorizon) + " so that the tensions act on a predicted pose, at most " +
          std::to_string(kMaxMpcVariables) + "/m for m = " + std::to_string(cables) +
          " cables: the dense QP has m*horizon variables)";
 }
