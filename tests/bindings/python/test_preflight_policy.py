@@ -76,6 +76,10 @@ def test_a_campaign_records_a_refused_run_as_refused(cli, tmp_path):
     assert rows[1]["status"] == "refused"
     assert rows[1]["message"].startswith("pre-flight: refused") and "static wrench is infeasible" in rows[1]["message"]
     assert rows[1]["max_translation_error"] == ""  # nothing was simulated
+    # `--run 1` alone refuses it as `simulate` does: exit 2, the reason in row.csv.
+    code, _, err = run_cli(cli, "campaign", campaign, "--out", tmp_path / "one", "--run", 1, "--quiet")
+    assert code == 2 and "refused by the pre-flight check" in err
+    assert "static wrench is infeasible" in (tmp_path / "one" / "row.csv").read_text()
     # --force runs it as the CLI's simulate --force would.
     forced = campaign_rows(cli, campaign, tmp_path / "forced", "--force")
     assert forced[1]["status"] != "refused" and forced[1]["max_translation_error"] != ""
