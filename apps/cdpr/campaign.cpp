@@ -36,8 +36,10 @@ int run_campaign(const CampaignArgs& args) {
         campaign::run_single(campaign, static_cast<std::size_t>(args.run), args.out);
     if (!args.quiet) std::fprintf(stderr, "run %lld -> %s/row.csv\n", args.run, args.out.c_str());
     if (r.refused) {  // as `simulate` refuses it: exit 2, the reason on stderr (and in row.csv)
-      std::fprintf(stderr, "cdpr: %s: run %lld: refused by the pre-flight check (row.csv says why; "
-                   "--force runs it anyway)\n", args.campaign.c_str(), args.run);
+      std::fprintf(stderr,
+                   "cdpr: %s: run %lld: refused by the pre-flight check (row.csv says why; "
+                   "--force runs it anyway)\n",
+                   args.campaign.c_str(), args.run);
       return kExitBadInput;
     }
     return r.failed ? kExitDiverged : kExitOk;
