@@ -13,9 +13,9 @@ struct RunResult {
   std::size_t run = 0;
   std::string row;            //!< the runs.csv line, without its newline
   bool failed = false;        //!< status other than "completed"
-  bool refused = false;       //!< status "refused": the pre-flight check refused the variant
   double wall_seconds = 0.0;  //!< of this run, for timing.csv only
   double cpu_seconds = 0.0;   //!< CPU time of the thread that ran it
+  bool refused = false;  //!< status "refused" (pre-flight); read by --run K, not sent between ranks
 };
 
 //! The header of runs.csv: run, controller, sample, one column per vary path, the nine scalar
