@@ -44,11 +44,19 @@ void print_campaign_progress(const campaign::CampaignProgress& p) {
 
 int run_campaign(const CampaignArgs& args) {
   // Everything is validated here, before any run starts or any file is touched.
-  const io::Campaign campaign = io::load_campaign(args.campaign);
+  io::Campaign campaign = io::load_campaign(args.campaign);
+  campaign.force_preflight = args.force;
   if (args.run >= 0) {
     const campaign::RunResult r =
         campaign::run_single(campaign, static_cast<std::size_t>(args.run), args.out);
     if (!args.quiet) std::fprintf(stderr, "run %lld -> %s/row.csv\n", args.run, args.out.c_str());
+    if (r.refused) {  // as `simulate` refuses it: exit 2, the reason on stderr (and in row.csv)
+      std::fprintf(stderr,
+                   "cdpr: %s: run %lld: refused by the pre-flight check (row.csv says why; "
+                   "--force runs it anyway)\n",
+                   args.campaign.c_str(), args.run);
+      return kExitBadInput;
+    }
     return r.failed ? kExitDiverged : kExitOk;
   }
   campaign::CampaignOptions options;

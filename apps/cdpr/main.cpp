@@ -111,6 +111,9 @@ int main(int argc, char** argv) {
   cmd_caspr->add_option("--out", import_caspr.out, "robot file to write (YAML)")->required();
   cmd_caspr->add_option("--cable-set", import_caspr.cable_set,
                         "cable set id (default: the file's default_cable_set)");
+  cmd_caspr->add_option("--tension-min", import_caspr.tension_min,
+                        "N: every cable's lower tension limit (CASPR's force_min 0 leaves elastic "
+                        "cables slack)");
   bool cmp_no_replay = false;
   cmd_cmp->add_flag("--no-replay", cmp_no_replay, "do not write replay.html (the 3D replay page)");
 
@@ -156,6 +159,8 @@ int main(int argc, char** argv) {
   cmd_campaign->add_option("--run", campaign.run, "only run K, with its full outputs in --out")
       ->check(CLI::NonNegativeNumber);
   cmd_campaign->add_flag("--quiet", campaign.quiet, "no progress on stderr");
+  cmd_campaign->add_flag("--force", campaign.force,
+                         "run even the runs the pre-flight check refuses (else status refused)");
   bool campaign_no_figures = false;
   cmd_campaign->add_flag("--no-figures", campaign_no_figures, "skip summary.md and the figures");
 

@@ -15,6 +15,7 @@ struct RunResult {
   bool failed = false;        //!< status other than "completed"
   double wall_seconds = 0.0;  //!< of this run, for timing.csv only
   double cpu_seconds = 0.0;   //!< CPU time of the thread that ran it
+  bool refused = false;  //!< status "refused" (pre-flight); read by --run K, not sent between ranks
 };
 
 //! The header of runs.csv: run, controller, sample, one column per vary path, the nine scalar
@@ -26,7 +27,8 @@ std::string runs_csv_header(const io::Campaign& campaign);
 std::size_t runs_csv_fields(const io::Campaign& campaign);
 
 //! Runs `run` and formats its row. Never throws for a run's own failure: a diverged run keeps its
-//! status, and an error building or running it becomes status "error" with its message. When
+//! status, an error building or running it becomes status "error" with its message, and a run
+//! the pre-flight check refuses (io::preflight_scenario) status "refused" with its reason. When
 //! `output` is given it receives the full run (for `--run K`).
 RunResult execute_run(const io::Campaign& campaign, std::size_t run,
                       io::RunOutput* output = nullptr);

@@ -46,6 +46,9 @@ class Campaign {
   //! Every file the base scenario and the grid points' scenarios name (robot, plant.robot,
   //! trajectory.csv), resolved, sorted, once each: part of identity().
   std::vector<std::string> referenced_files;
+  //! Run what the pre-flight check (io::preflight_scenario) refuses (`cdpr campaign --force`);
+  //! otherwise such a run is not simulated and its row has status `refused`.
+  bool force_preflight = false;
 
   std::size_t grid_size() const;  //!< product of the `values` list lengths (1 without any)
   std::size_t run_count() const { return grid_size() * samples * controllers.size(); }
