@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/results.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "commands.hpp"
 
@@ -26,9 +27,8 @@ int run_prediction(const PredictionArgs& args) {
   }
   if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
   if (sweep && !preflight_allows_run(*sweep, args.sweep, args.force)) return kExitBadInput;
+  io::create_output_folder(args.out);
   std::error_code ec;
-  fs::create_directories(args.out, ec);
-  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
   // An earlier run's results must not pass for this one's if this one fails or is killed.
   for (const char* stale : io::kPredictionOutputs) fs::remove(fs::path(args.out) / stale, ec);
 

@@ -6,6 +6,7 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/qp_dump.hpp"
 #include "cdpr/io/replay.hpp"
+#include "cdpr/io/results.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
@@ -46,9 +47,8 @@ int run_simulate(const SimulateArgs& args) {
                      "--controller mpc (only the MPC solves a QP per step)");
   if (!preflight_allows_run(scenario, args.scenario, args.force)) return kExitBadInput;
   // Fail on an unusable output folder now, not after the run.
+  io::create_output_folder(args.out);
   std::error_code ec;
-  std::filesystem::create_directories(args.out, ec);
-  if (ec) throw Error(args.out + ": cannot create the output folder (" + ec.message() + ")");
   // Results of an earlier run must not pass for this one's if this one fails or is killed.
   for (const char* stale : {"timeseries.csv", "metrics.json", "replay.html"})
     std::filesystem::remove(std::filesystem::path(args.out) / stale, ec);

@@ -2,6 +2,8 @@
 // of runs uses every core) and stoppable by Ctrl-C.
 #include <pybind11/stl.h>
 
+#include <chrono>
+
 #include "bindings.hpp"
 #include "cdpr/io/results.hpp"
 #include "cdpr/io/study.hpp"
@@ -14,19 +16,26 @@ namespace {
 struct Interrupted {};
 
 //! Every 20 ms of wall time, takes the GIL and lets Python run its signal handlers: Ctrl-C
-//! (KeyboardInterrupt) unwinds the run. Only the main thread sees signals; elsewhere this is a
-//! cheap no-op check.
-class SignalObserver final : public sim::TickObserver {
+//! (KeyboardInterrupt) unwinds the run. Asked at every tick and, inside a long control period
+//! (millions of sub-steps), by the plant every sim::kSubstepsPerPoll sub-steps: one clock read
+//! per poll. Only the main thread sees signals; elsewhere this is a cheap no-op check.
+class SignalObserver final : public sim::TickObserver, public sim::SubstepPoll {
  public:
-  void on_tick(const sim::Tick& tick) override {
-    if (tick.wall_seconds < next_check_s_) return;
-    next_check_s_ = tick.wall_seconds + 0.02;
+  void on_tick(const sim::Tick&) override { check(); }
+  void poll() override { check(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  void check() {
+    const Clock::time_point now = Clock::now();
+    if (now < next_check_) return;
+    next_check_ = now + std::chrono::milliseconds(20);
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw Interrupted{};
   }
 
- private:
-  double next_check_s_ = 0.02;
+  Clock::time_point next_check_ = Clock::now() + std::chrono::milliseconds(20);
 };
 
 }  // namespace
@@ -42,6 +51,7 @@ void bind_run(py::module_& m) {
           SignalObserver signals;
           io::RunOptions options;
           options.observers.push_back(&signals);
+          options.substep_poll = &signals;
           const io::RunOutput run = io::run_scenario(scenario, controller, options);
           metrics = io::metrics_json(run.metrics, run.result, run.controller);
           timeseries = io::timeseries_csv(run.result.record);

@@ -62,11 +62,16 @@ void bind_scenario(py::module_& m) {
           "simulated time, s (default: the trajectory's motion + hold)")
       .def_property(
           "substeps", [](const Scenario& s) { return s.data->simulation.substeps; },
-          [](Scenario& s, int v) {
-            if (v < 1) throw py::value_error("substeps: expected an integer >= 1");
-            edit(s).simulation.substeps = v;
+          [](Scenario& s, long long v) {
+            if (v < 1 || v > sim::kMaxSubstepsPerPeriod)
+              throw py::value_error("substeps: got " + std::to_string(v) +
+                                    "; expected an integer in [1, " +
+                                    std::to_string(sim::kMaxSubstepsPerPeriod) +
+                                    "] (more integration steps per control period resolve "
+                                    "nothing and take hours)");
+            edit(s).simulation.substeps = static_cast<int>(v);
           },
-          "RK4 steps of the plant per control period (at least)")
+          "RK4 steps of the plant per control period (at least; at most 100000)")
       .def_property(
           "start", [](const Scenario& s) { return to_numpy(s.data->trajectory.start); },
           [](Scenario& s, const py::handle& v) {

@@ -42,6 +42,7 @@ std::string text_of(const XMLElement* e) {
 }
 
 std::string shown(std::string text) {
+  if (!detail::is_valid_utf8(text)) return detail::describe_invalid_utf8(text);
   constexpr std::size_t kMax = 60;
   for (char& c : text)
     if (static_cast<unsigned char>(c) < 0x20) c = ' ';
@@ -163,7 +164,11 @@ Body read_body(const std::string& text, const std::string& file) {
   const XMLElement* link = rigid.front();
   const Where where{file, path + "/link_rigid"};
   Body body;
-  if (const char* name = link->Attribute("name"); name != nullptr) body.name = name;
+  if (const char* name = link->Attribute("name"); name != nullptr) {
+    // The name reaches robot files, JSON outputs and the replay page: all UTF-8.
+    detail::require_utf8(name, where.path + "@name", file, link->GetLineNum());
+    body.name = name;
+  }
   if (const char* num = link->Attribute("num"); num == nullptr || std::string(num) != "1")
     refuse({file, where.path + "@num"}, link, shown(num != nullptr ? num : ""), "1 (link 1)");
 
@@ -240,6 +245,7 @@ std::vector<model::CableDescription> read_cables(const std::string& text, const 
              "a default cable set, or --cable-set ID");
     cable_set = id;
   }
+  detail::require_utf8(cable_set, "cables@default_cable_set", file, root->GetLineNum());
   const XMLElement* set = find_cable_set(root, cable_set, file);
   const std::string set_path = "cable_set[" + cable_set + "]";
 
@@ -248,6 +254,8 @@ std::vector<model::CableDescription> read_cables(const std::string& text, const 
   for (const XMLElement* c = set->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
     ++index;
     const char* name = c->Attribute("name");
+    if (name != nullptr)
+      detail::require_utf8(name, set_path + "/" + c->Name() + "@name", file, c->GetLineNum());
     const Where where{file, set_path + "/" + c->Name() + "[" + std::to_string(index) + "]" +
                                 (name != nullptr ? " (" + std::string(name) + ")" : "")};
     if (std::strcmp(c->Name(), "cable_ideal") != 0)

@@ -4,13 +4,21 @@
 
 #include <filesystem>
 #include <limits>
+#include <tuple>
 
 #include "cdpr/io/robot_file.hpp"
+#include "scenario_trajectory.hpp"  // rounded()
 
 namespace cdpr::io::detail {
 namespace {
 
 constexpr long long kMaxDelaySteps = 1000;
+// The smallest reflected drum mass J/r² as a fraction of the platform's mass (docs/plant.md).
+// The cable–drum mode has ω² ≈ (EA/l0)·r²/J: below this fraction it is so fast that resolving it
+// takes millions of sub-steps per control period, for a drum that weighs nothing against the
+// platform (the rigid limit: run without plant.cables/winches). Real winches sit near 1e-3, and at
+// the limit the stock cables (EA = 2e6 N) need about 40 sub-steps per millisecond.
+constexpr double kMinReflectedDrumMassFraction = 1e-6;
 
 double positive(const YAML::Node& map, std::string_view key, const std::string& path,
                 const std::string& file, const std::string& unit) {
@@ -82,7 +90,8 @@ sim::CableSettings read_cables(const YAML::Node& node, const std::string& file, 
   return c;
 }
 
-sim::WinchSettings read_winches(const YAML::Node& node, const std::string& file) {
+sim::WinchSettings read_winches(const YAML::Node& node, const std::string& file,
+                                double platform_mass) {
   const std::string path = "plant.winches";
   check_keys(node,
              {"drum_radius", "inertia", "viscous_friction", "coulomb_friction", "max_torque",
@@ -91,6 +100,20 @@ sim::WinchSettings read_winches(const YAML::Node& node, const std::string& file)
   sim::WinchSettings w;
   w.drum_radius = positive(node, "drum_radius", path, file, "m");
   w.inertia = positive(node, "inertia", path, file, "kg*m^2");
+  const double reflected_mass = w.inertia / (w.drum_radius * w.drum_radius);  // kg, at the cable
+  const double min_reflected_mass = kMinReflectedDrumMassFraction * platform_mass;
+  if (!(reflected_mass >= min_reflected_mass))
+    fail(optional(node, "inertia"), child_path(path, "inertia"),
+         format_number(w.inertia) + " kg*m^2, a reflected drum mass inertia/drum_radius^2 of " +
+             rounded(reflected_mass) + " kg",
+         "at least " + format_number(kMinReflectedDrumMassFraction) +
+             " of the platform's mass: >= " +
+             rounded(min_reflected_mass * w.drum_radius * w.drum_radius) +
+             " kg*m^2 for drum_radius " + format_number(w.drum_radius) + " m and " +
+             rounded(platform_mass) +
+             " kg (a lighter drum's cable mode needs sub-steps far too small to simulate; "
+             "drop plant.cables and plant.winches for the rigid limit)",
+         file);
   w.viscous_friction =
       optional_number(node, "viscous_friction", path, file, 0.0, false, "N*m*s/rad");
   w.coulomb_friction = optional_number(node, "coulomb_friction", path, file, 0.0, false, "N*m");
@@ -103,8 +126,12 @@ sim::SensingSettings read_sensing(const YAML::Node& node, const std::string& fil
   const std::string path = "plant.sensing";
   check_keys(node, {"position_noise", "orientation_noise", "velocity_cutoff"}, path, file);
   sim::SensingSettings s;
-  s.position_noise = optional_number(node, "position_noise", path, file, 0.0, false, "m");
-  s.orientation_noise = optional_number(node, "orientation_noise", path, file, 0.0, false, "rad");
+  // A σ beyond a metre or a radian is no sensor: the measured pose would leave the frame.
+  for (const auto& [key, value, unit] :
+       {std::tuple{"position_noise", &s.position_noise, "m"},
+        std::tuple{"orientation_noise", &s.orientation_noise, "rad"}})
+    if (const YAML::Node n = optional(node, key); n.IsDefined())
+      *value = read_number_within(n, child_path(path, key), file, 0.0, false, 1.0, unit);
   s.velocity_cutoff = optional_number(node, "velocity_cutoff", path, file, 50.0, true, "Hz");
   return s;
 }
@@ -141,7 +168,7 @@ sim::PlantSettings read_plant(const YAML::Node& node, const std::string& file,
   if (const YAML::Node n = optional(node, "cables"); n.IsDefined())
     s.cables = read_cables(n, file, m);
   if (const YAML::Node n = optional(node, "winches"); n.IsDefined())
-    s.winches = read_winches(n, file);
+    s.winches = read_winches(n, file, (s.robot ? *s.robot : controllers_robot).mass());
   if (s.cables.has_value() != s.winches.has_value()) {
     const char* missing = s.cables ? "winches" : "cables";
     fail(node, child_path(path, missing), "nothing",

@@ -374,9 +374,8 @@ std::string prediction_summary_json(const PredictionRun& run, const PredictionRu
 
 void write_prediction(const std::string& dir, const PredictionRun& run,
                       const PredictionRun* sweep) {
+  create_output_folder(dir);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the output folder (" + ec.message() + ")");
   const fs::path d(dir);
   if (sweep != nullptr) {
     fs::create_directories(d / "sweep", ec);

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,7 +23,9 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
   tmp += ".tmp-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open for writing");
+    if (!out)
+      throw Error(path + ": cannot open " + tmp.filename().string() + " for writing (" +
+                  std::strerror(errno) + ")");
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
@@ -33,9 +37,37 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw Error(path + ": cannot rename into place (" + ec.message() + ")");
+    // The rename's error, not the clean-up's: reusing `ec` once printed "(Success)".
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    if (fs::is_directory(target, ignored))
+      throw InputError("", "a folder in the way of an output file (" + ec.message() + ")",
+                       "a path where the file " + target.filename().string() +
+                           " can be written (remove or rename that folder)",
+                       path);
+    throw Error(path + ": cannot rename " + tmp.filename().string() + " into place (" +
+                ec.message() + ")");
   }
+}
+
+void create_output_folder(const std::string& dir) {
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) return;
+  const std::string expected = "an output folder (an existing one, or a path where one can be created)";
+  // The first part of the path that exists decides: a file there can never hold a folder.
+  for (fs::path p = fs::path(dir).lexically_normal(); !p.empty(); p = p.parent_path()) {
+    const fs::file_status status = fs::status(p, ec);
+    if (fs::exists(status) && !fs::is_directory(status)) {
+      const std::string what = fs::is_regular_file(status) ? "an existing file" : "an existing non-folder";
+      throw InputError("", p.string() == fs::path(dir).lexically_normal().string()
+                               ? what
+                               : what + " at " + p.string(),
+                       expected, dir);
+    }
+    if (fs::exists(status) || p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the output folder (" + ec.message() + ")");
 }
 
 std::string timeseries_csv(const sim::Record& record) {

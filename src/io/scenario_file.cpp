@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -27,30 +28,47 @@ constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not
 constexpr long long kMaxMpcVariables = 2000;
 // A pole p of the sampled loop is stable for p·T < 2 (the tension held over T overshoots beyond).
 constexpr double kMaxPolePeriodProduct = 2.0;
+constexpr double kMaxControlPeriod = 1.0;  // s
+// Controller gains and the tension distribution's weights: they multiply errors or wrenches
+// (products up to ~1e4 N) inside the laws and QPs; far beyond the shipped values (PID+ 7e4, SMC
+// 40, weights 1) yet far below an overflow of what they multiply.
+constexpr double kMaxGain = 1e12;
+// The MPC's weights multiply squared errors (m², rad², N²) in its QP: beyond these the gradient
+// overflows (the paper's pose weight is 6e9, its tension weight 2e-5).
+constexpr double kMaxMpcWeight = 1e13;
 
 // A gain: one number (that value on the whole diagonal) or a list of `n` numbers (the
 // diagonal), every entry ≥ lower (> lower when strict).
+// Every entry also at most `upper` (infinity: no upper bound).
 VectorX read_gain(const YAML::Node& node, const std::string& field, const std::string& file,
                   Eigen::Index n, double lower, bool strict, const std::string& unit,
-                  const std::string& size_meaning) {
-  const std::string bound = std::string(strict ? "> " : ">= ") + format_number(lower);
+                  const std::string& size_meaning, double upper = kMaxGain) {
+  const bool bounded = std::isfinite(upper);
+  const std::string bound =
+      bounded ? std::string("in ") + (strict ? "(" : "[") + format_number(lower) + ", " +
+                    format_number(upper) + "]"
+              : std::string(strict ? "> " : ">= ") + format_number(lower);
   const std::string expected = "a number " + bound + " or a list of " + std::to_string(n) +
                                " numbers " + bound + " (" + size_meaning + "; " + unit + ")";
-  if (node.IsScalar())
-    return VectorX::Constant(n, read_number_at_least(node, field, file, lower, strict, unit));
+  const auto entry = [&](const YAML::Node& item, const std::string& item_field) {
+    return bounded ? read_number_within(item, item_field, file, lower, strict, upper, unit)
+                   : read_number_at_least(item, item_field, file, lower, strict, unit);
+  };
+  if (node.IsScalar()) return VectorX::Constant(n, entry(node, field));
   if (!node.IsSequence() || static_cast<Eigen::Index>(node.size()) != n)
     fail(node, field, expected, file);
   VectorX v(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto index = static_cast<std::size_t>(i);
-    v[i] = read_number_at_least(node[index], index_path(field, index), file, lower, strict, unit);
+    v[i] = entry(node[index], index_path(field, index));
   }
   return v;
 }
 
 Vector6 read_gain6(const YAML::Node& node, const std::string& field, const std::string& file,
-                   double lower, bool strict, const std::string& unit) {
-  return read_gain(node, field, file, 6, lower, strict, unit, "one per pose coordinate");
+                   double lower, bool strict, const std::string& unit,
+                   double upper = kMaxGain) {
+  return read_gain(node, field, file, 6, lower, strict, unit, "one per pose coordinate", upper);
 }
 
 double read_positive(const YAML::Node& map, std::string_view key, const std::string& path,
@@ -256,19 +274,27 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
        "moment_rate", "initial_velocity_sigma", "initial_force_sigma", "initial_moment_sigma"},
       kpath, file);
   control::MpcObserverSettings& o = s.observer;
-  const auto read = [&](std::string_view key, double& value, bool strict, const char* unit) {
+  // The filter works with variances σ²: a σ beyond these ranges squares to an overflow or to
+  // nothing, and the estimate (then the pose the MPC predicts from) stops being a number.
+  const auto read = [&](std::string_view key, double& value, double lower, double upper,
+                        const char* unit) {
     if (const YAML::Node n = optional(kalman, key); n.IsDefined())
-      value = read_number_at_least(n, child_path(kpath, key), file, 0.0, strict, unit);
+      value = read_number_within(n, child_path(kpath, key), file, lower, false, upper, unit);
   };
-  read("position_noise", o.position_noise, true, "m, sigma of the measured position");
-  read("orientation_noise", o.orientation_noise, true, "rad, sigma of the measured orientation");
-  read("velocity_noise", o.velocity_noise, false, "m/s and rad/s; 0: the twist is not measured");
-  read("acceleration_noise", o.acceleration_noise, false, "m/s^2 and rad/s^2");
-  read("force_rate", o.force_rate, false, "N/sqrt(s)");
-  read("moment_rate", o.moment_rate, false, "N*m/sqrt(s)");
-  read("initial_velocity_sigma", o.initial_velocity_sigma, true, "m/s and rad/s");
-  read("initial_force_sigma", o.initial_force_sigma, true, "N");
-  read("initial_moment_sigma", o.initial_moment_sigma, true, "N*m");
+  read("position_noise", o.position_noise, 1e-9, 1.0, "m, sigma of the measured position");
+  read("orientation_noise", o.orientation_noise, 1e-9, 1.0,
+       "rad, sigma of the measured orientation");
+  read("velocity_noise", o.velocity_noise, 0.0, 1e3, "m/s and rad/s; 0: the twist is not measured");
+  if (o.velocity_noise != 0.0 && o.velocity_noise < 1e-9)
+    fail(optional(kalman, "velocity_noise"), child_path(kpath, "velocity_noise"),
+         "0 (the twist is not measured) or a finite number in [1e-09, 1000] (m/s and rad/s)",
+         file);
+  read("acceleration_noise", o.acceleration_noise, 0.0, 1e4, "m/s^2 and rad/s^2");
+  read("force_rate", o.force_rate, 0.0, 1e7, "N/sqrt(s)");
+  read("moment_rate", o.moment_rate, 0.0, 1e7, "N*m/sqrt(s)");
+  read("initial_velocity_sigma", o.initial_velocity_sigma, 1e-9, 1e3, "m/s and rad/s");
+  read("initial_force_sigma", o.initial_force_sigma, 1e-6, 1e7, "N");
+  read("initial_moment_sigma", o.initial_moment_sigma, 1e-6, 1e7, "N*m");
 }
 
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
@@ -299,11 +325,13 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
   s.horizon = static_cast<int>(steps);
   s.weight_pose =
       read_gain6(require(node, "weight_pose", path, file, "a number > 0 or a list of 6"),
-                 child_path(path, "weight_pose"), file, 0.0, true, "on pose errors");
-  s.weight_velocity =
-      read_gain6(require(node, "weight_velocity", path, file, "a number >= 0 or a list of 6"),
-                 child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors");
-  s.weight_tension = read_positive(node, "weight_tension", path, file, "1/N^2");
+                 child_path(path, "weight_pose"), file, 0.0, true, "on pose errors", kMaxMpcWeight);
+  s.weight_velocity = read_gain6(
+      require(node, "weight_velocity", path, file, "a number >= 0 or a list of 6"),
+      child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors", kMaxMpcWeight);
+  s.weight_tension = read_number_within(
+      require(node, "weight_tension", path, file, "a finite number > 0 (1/N^2)"),
+      child_path(path, "weight_tension"), file, 0.0, true, kMaxMpcWeight, "1/N^2");
   s.max_tension_rate = read_positive(node, "max_tension_rate", path, file, "N/s");
   // The MPC variants (docs/mpc.md); absent keys keep the paper's MPC.
   if (const YAML::Node model = optional(node, "model"); model.IsDefined()) {
@@ -330,8 +358,9 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
       fail(reference, field, expected, file);
   }
   if (const YAML::Node rate = optional(node, "weight_tension_rate"); rate.IsDefined())
-    s.weight_tension_rate = read_number_at_least(rate, child_path(path, "weight_tension_rate"),
-                                                 file, 0.0, false, "1/N^2, on tension changes");
+    s.weight_tension_rate =
+        read_number_within(rate, child_path(path, "weight_tension_rate"), file, 0.0, false,
+                           kMaxMpcWeight, "1/N^2, on tension changes");
   read_mpc_estimator(node, file, s);
   return s;
 }
@@ -359,9 +388,12 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
              (std::filesystem::exists(sc.robot_path, ec) ? ", not a file)" : ", no such file)"),
          "an existing robot file (YAML), relative to the scenario's folder", file);
 
-  const YAML::Node period = require(root, "control_period", "", file, "a finite number > 0 (s)");
+  const YAML::Node period =
+      require(root, "control_period", "", file, "a finite number in (0, 1] (s)");
+  // Beyond a second the discrete laws and the plant's held input mean nothing (and the MPC's
+  // prediction over it overflows).
   sc.simulation.control_period =
-      read_number_at_least(period, "control_period", file, 0.0, true, "s");
+      read_number_within(period, "control_period", file, 0.0, true, kMaxControlPeriod, "s");
 
   const YAML::Node trajectory_node = require(root, "trajectory", "", file,
                                              "a map with start and goal (or waypoints, or csv), "

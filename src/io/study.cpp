@@ -6,6 +6,7 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/replay.hpp"
 #include "cdpr/io/results.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
 #include "cdpr/sim/robot_as_built.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 
@@ -25,10 +26,17 @@ RunOutput run_scenario(const Scenario& scenario, const std::string& controller_n
   out.controller = controller_name;
   if (scenario.plant) {
     sim::RobotAsBuilt robot(*scenario.plant, scenario.robot, config.control_period);
-    out.result = sim::simulate(robot.loop(), reference, *controller, config, observers);
-    out.plant_substeps = robot.loop().plant->substeps_for(config.control_period, config.substeps);
+    sim::Loop& loop = robot.loop();
+    loop.substep_poll = options.substep_poll;
+    out.result = sim::simulate(loop, reference, *controller, config, observers);
+    out.plant_substeps = loop.plant->substeps_for(config.control_period, config.substeps);
   } else {
-    out.result = sim::simulate(*scenario.robot, reference, *controller, config, observers);
+    // The ideal loop of sim::simulate(model, ...), with the poll.
+    sim::RigidPlant plant(*scenario.robot);
+    sim::IdealActuator actuator;
+    sim::ExactSensor sensor;
+    sim::Loop loop{&plant, &actuator, &sensor, 0, options.substep_poll};
+    out.result = sim::simulate(loop, reference, *controller, config, observers);
     out.plant_substeps = config.substeps;
   }
   out.metrics = sim::compute_metrics(out.result.record, config.control_period);
@@ -36,13 +44,13 @@ RunOutput run_scenario(const Scenario& scenario, const std::string& controller_n
 }
 
 void write_run(const std::string& dir, const RunOutput& run) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the output folder (" + ec.message() + ")");
+  // Both texts first: one that cannot be made (a name the JSON writer refuses) leaves no file.
+  const std::string timeseries = timeseries_csv(run.result.record);
+  const std::string metrics = metrics_json(run.metrics, run.result, run.controller);
+  create_output_folder(dir);
   // metrics.json last: its presence with complete=true marks a finished run.
-  write_file_atomic((fs::path(dir) / "timeseries.csv").string(), timeseries_csv(run.result.record));
-  write_file_atomic((fs::path(dir) / "metrics.json").string(),
-                    metrics_json(run.metrics, run.result, run.controller));
+  write_file_atomic((fs::path(dir) / "timeseries.csv").string(), timeseries);
+  write_file_atomic((fs::path(dir) / "metrics.json").string(), metrics);
 }
 
 std::string metrics_csv(const std::vector<RunOutput>& runs) {
@@ -238,9 +246,8 @@ std::vector<std::string> study_controllers(const Scenario& scenario,
 
 std::vector<RunOutput> run_study(const Scenario& scenario, const std::vector<std::string>& names,
                                  const std::string& out_dir, const StudyOptions& options) {
+  create_output_folder(out_dir);
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw Error(out_dir + ": cannot create the output folder (" + ec.message() + ")");
   // A previous study's report must not look like this one's while it runs.
   for (const char* stale : {"report.md", "metrics.csv", "replay.html"})
     fs::remove(fs::path(out_dir) / stale, ec);

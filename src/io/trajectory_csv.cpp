@@ -36,6 +36,7 @@ std::vector<std::string_view> split_commas(std::string_view line) {
 
 std::string shown(std::string_view cell) {
   if (cell.empty()) return "an empty cell";
+  if (!detail::is_valid_utf8(cell)) return detail::describe_invalid_utf8(cell);
   return std::string(cell.size() > 40 ? cell.substr(0, 40) : cell) +
          (cell.size() > 40 ? "..." : "");
 }
@@ -61,7 +62,9 @@ std::vector<trajectory::TimedPose> parse_trajectory_csv(const std::string& text,
   std::vector<trajectory::TimedPose> rows;
   bool header_seen = false;
   int line_number = 0, last_data_line = 0;
-  std::size_t start = 0;
+  // Spreadsheets save "CSV UTF-8" with a byte-order mark: it is not part of the header.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  std::size_t start = std::string_view(text).starts_with(kByteOrderMark) ? kByteOrderMark.size() : 0;
   const std::string header_text = "the header t,x,y,z,roll,pitch,yaw";
   while (start <= text.size()) {
     const std::size_t newline = text.find('\n', start);

@@ -148,12 +148,15 @@ std::string workspace_report_md(const WorkspaceRun& run) {
 }
 
 void write_workspace(const std::string& dir, const WorkspaceRun& run) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the output folder (" + ec.message() + ")");
-  write_file_atomic((fs::path(dir) / "workspace.csv").string(), workspace_csv(run.result));
-  write_file_atomic((fs::path(dir) / "summary.json").string(), workspace_summary_json(run));
-  write_file_atomic((fs::path(dir) / "report.md").string(), workspace_report_md(run));
+  // Every text first: one that cannot be made (a name the JSON writer refuses) leaves no file,
+  // rather than a workspace.csv without its summary.json.
+  const std::string csv = workspace_csv(run.result);
+  const std::string summary = workspace_summary_json(run);
+  const std::string report = workspace_report_md(run);
+  create_output_folder(dir);
+  write_file_atomic((fs::path(dir) / "workspace.csv").string(), csv);
+  write_file_atomic((fs::path(dir) / "summary.json").string(), summary);
+  write_file_atomic((fs::path(dir) / "report.md").string(), report);  // last: marks it complete
 }
 
 }  // namespace cdpr::io

@@ -3,6 +3,7 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -45,6 +46,13 @@ std::string printable(const std::string& text) {
   return out;
 }
 
+// The first `size` bytes at most, never half of a UTF-8 sequence.
+std::string cut_text(const std::string& text, std::size_t size) {
+  if (text.size() <= size) return text;
+  while (size > 0 && (static_cast<unsigned char>(text[size]) & 0xc0) == 0x80) --size;
+  return text.substr(0, size);
+}
+
 // A number must be written as one: a plain (unquoted) scalar.
 bool is_plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
 
@@ -75,7 +83,8 @@ std::string describe(const YAML::Node& node) {
       return "a map";
     case YAML::NodeType::Scalar: {
       std::string text = node.Scalar();
-      if (text.size() > kMaxValueText) text = text.substr(0, kMaxValueText) + "...";
+      if (!is_valid_utf8(text)) return describe_invalid_utf8(text);
+      if (text.size() > kMaxValueText) text = cut_text(text, kMaxValueText) + "...";
       text = printable(text);
       return node.Tag() == "!" ? "\"" + text + "\"" : text;
     }
@@ -232,7 +241,8 @@ void check_keys(const YAML::Node& map, std::initializer_list<std::string_view> a
     if (!key.IsScalar())
       fail(key, child_path(path, "<key>"), describe(key) + " as a key",
            "one of " + join_keys(allowed), file);
-    const std::string name = printable(key.Scalar());
+    const std::string name =
+        is_valid_utf8(key.Scalar()) ? printable(key.Scalar()) : describe_invalid_utf8(key.Scalar());
     bool known = false;
     for (std::string_view a : allowed) known = known || a == name;
     if (!known)
@@ -280,6 +290,21 @@ double read_number_at_least(const YAML::Node& node, const std::string& field,
   return value;
 }
 
+double read_number_within(const YAML::Node& node, const std::string& field,
+                          const std::string& file, double lower, bool strict, double upper,
+                          const std::string& unit) {
+  const std::string expected = std::string("a finite number in ") + (strict ? "(" : "[") +
+                               format_number(lower) + ", " + format_number(upper) + "]" +
+                               (unit.empty() ? "" : " (" + unit + ")");
+  double value = 0.0;
+  if (!is_plain_scalar(node) || !YAML::convert<double>::decode(node, value) ||
+      !std::isfinite(value))
+    fail(node, field, expected, file);
+  if ((strict ? !(value > lower) : !(value >= lower)) || !(value <= upper))
+    fail(node, field, expected, file);
+  return value;
+}
+
 long long read_integer(const YAML::Node& node, const std::string& field, const std::string& file) {
   long long value = 0;
   if (!is_plain_scalar(node)) fail(node, field, "an integer", file);
@@ -303,7 +328,68 @@ bool read_bool(const YAML::Node& node, const std::string& field, const std::stri
 
 std::string read_string(const YAML::Node& node, const std::string& field, const std::string& file) {
   if (!node.IsScalar()) fail(node, field, "a string", file);
+  require_utf8(node.Scalar(), field, file, line_of(node));
   return node.Scalar();
+}
+
+namespace {
+
+// The length of the well-formed UTF-8 prefix of `text` (text.size() when all of it is).
+std::size_t valid_utf8_prefix(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto b0 = static_cast<unsigned char>(text[i]);
+    if (b0 < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t length = 0;
+    unsigned char low = 0x80, high = 0xbf;  // the allowed range of the second byte
+    if (b0 >= 0xc2 && b0 <= 0xdf) {
+      length = 2;
+    } else if (b0 >= 0xe0 && b0 <= 0xef) {
+      length = 3;
+      if (b0 == 0xe0) low = 0xa0;   // overlong
+      if (b0 == 0xed) high = 0x9f;  // UTF-16 surrogates
+    } else if (b0 >= 0xf0 && b0 <= 0xf4) {
+      length = 4;
+      if (b0 == 0xf0) low = 0x90;   // overlong
+      if (b0 == 0xf4) high = 0x8f;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k) {
+      const auto b = static_cast<unsigned char>(text[i + k]);
+      if (b < (k == 1 ? low : 0x80) || b > (k == 1 ? high : 0xbf)) return i;
+    }
+    i += length;
+  }
+  return i;
+}
+
+}  // namespace
+
+bool is_valid_utf8(std::string_view text) { return valid_utf8_prefix(text) == text.size(); }
+
+std::string describe_invalid_utf8(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  const std::size_t good = valid_utf8_prefix(text);
+  std::string shown = printable(cut_text(std::string(text.substr(0, good)), kMaxValueText));
+  if (good > kMaxValueText) shown += "...";
+  if (good < text.size()) {
+    const auto bad = static_cast<unsigned char>(text[good]);
+    shown += "\\x";
+    shown += kHex[bad >> 4];
+    shown += kHex[bad & 0xf];
+  }
+  return "\"" + shown + "\" (invalid UTF-8 at byte " + std::to_string(good) + ")";
+}
+
+void require_utf8(std::string_view text, const std::string& field, const std::string& file,
+                  int line) {
+  if (is_valid_utf8(text)) return;
+  throw InputError(field, describe_invalid_utf8(text), "UTF-8 text", file, line);
 }
 
 VectorX read_vector(const YAML::Node& node, const std::string& field, const std::string& file,

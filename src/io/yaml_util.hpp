@@ -74,12 +74,27 @@ double read_number(const YAML::Node& node, const std::string& field, const std::
 double read_number_at_least(const YAML::Node& node, const std::string& field,
                             const std::string& file, double lower, bool strict,
                             const std::string& unit = {});
+//! A finite number in [lower, upper] ((lower, upper] when strict): the plausible range of a
+//! magnitude, so that no finite value reaches the numerics as an overflow or a zero ("a finite
+//! number in (0, 1e+09] (N)").
+double read_number_within(const YAML::Node& node, const std::string& field,
+                          const std::string& file, double lower, bool strict, double upper,
+                          const std::string& unit = {});
 //! An integer (plain decimal digits; 2.5 or 1e3 are rejected).
 long long read_integer(const YAML::Node& node, const std::string& field, const std::string& file);
 //! true/false.
 bool read_bool(const YAML::Node& node, const std::string& field, const std::string& file);
-//! A scalar as text (numbers are accepted as their text).
+//! A scalar as text (numbers are accepted as their text); text that is not valid UTF-8 is
+//! refused (it would reach JSON outputs and the replay page, which must be UTF-8).
 std::string read_string(const YAML::Node& node, const std::string& field, const std::string& file);
+
+//! Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, ≤ U+10FFFF).
+bool is_valid_utf8(std::string_view text);
+//! How invalid UTF-8 shows in a message: the valid prefix, then the first bad byte as \xNN.
+std::string describe_invalid_utf8(std::string_view text);
+//! Refuses text that is not UTF-8: InputError(field, "...", "UTF-8 text", file, line).
+void require_utf8(std::string_view text, const std::string& field, const std::string& file,
+                  int line = -1);
 
 //! A list of exactly `size` finite numbers (size < 0: any length ≥ 1).
 VectorX read_vector(const YAML::Node& node, const std::string& field, const std::string& file,

@@ -172,15 +172,24 @@ void ElasticPlant::step(double h, const VectorX& torques, const Vector6& externa
 
 int ElasticPlant::substeps_for(double period, int requested) const {
   const double needed = std::ceil(period / max_step_ - 1e-9);
-  if (!(needed < 1e7)) return requested;  // a blown-up state: the guard stops the run
+  if (std::isnan(needed)) return requested;  // a blown-up state: the finite-state guard stops it
+  // Saturated, not wrapped: simulate() stops a run above kMaxSubstepsPerPeriod.
+  if (!(needed < static_cast<double>(std::numeric_limits<int>::max())))
+    return std::numeric_limits<int>::max();
   return std::max(requested, static_cast<int>(needed));
 }
 
 void ElasticPlant::advance(double t, double period, int substeps, const VectorX& motor_torques,
                            const std::vector<Disturbance>& disturbances) {
   const int n = substeps_for(period, substeps);
+  if (n > kMaxSubstepsPerPeriod)
+    throw ArgumentError("ElasticPlant::advance: the period needs " + std::to_string(n) +
+                        " integration steps, above the limit of " +
+                        std::to_string(kMaxSubstepsPerPeriod) +
+                        " (a cable too stiff for its drum's inertia)");
   const double h = period / static_cast<double>(n);
   for (int j = 0; j < n; ++j) {
+    poll_before_substep(j);
     const double midpoint = t + (static_cast<double>(j) + 0.5) * h;
     step(h, motor_torques, disturbance_at(disturbances, midpoint));
   }

@@ -95,6 +95,7 @@ void RigidPlant::advance(double t, double period, int substeps, const VectorX& t
                          const std::vector<Disturbance>& disturbances) {
   const double h = period / static_cast<double>(substeps);
   for (int j = 0; j < substeps; ++j) {
+    poll_before_substep(j);
     const double midpoint = t + (static_cast<double>(j) + 0.5) * h;
     step(h, tensions, disturbance_at(disturbances, midpoint));
   }

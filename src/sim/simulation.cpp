@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "cdpr/core/error.hpp"
@@ -28,8 +29,9 @@ void validate(const SimulationConfig& config, const control::Controller& control
     throw ArgumentError(
         "simulate: control_period must be a positive finite number of seconds, got " +
         format_number(config.control_period));
-  if (config.substeps < 1)
-    throw ArgumentError("simulate: substeps must be at least 1, got " +
+  if (config.substeps < 1 || config.substeps > kMaxSubstepsPerPeriod)
+    throw ArgumentError("simulate: substeps must be in [1, " +
+                        std::to_string(kMaxSubstepsPerPeriod) + "], got " +
                         std::to_string(config.substeps));
   if (std::isnan(config.duration) || std::isinf(config.duration))
     throw ArgumentError("simulate: duration must be finite, got " + format_number(config.duration));
@@ -61,6 +63,13 @@ SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
     throw ArgumentError("simulate: the loop needs a plant, an actuator and a sensor");
   validate(config, controller, loop.delay_steps);
   Plant& plant = *loop.plant;
+  // The loop's poll while this run lasts, the plant's own again after (also when a poll throws).
+  struct PollScope {
+    Plant& plant;
+    SubstepPoll* before;
+    ~PollScope() { plant.set_substep_poll(before); }
+  } poll_scope{plant, plant.substep_poll()};
+  if (loop.substep_poll != nullptr) plant.set_substep_poll(loop.substep_poll);
   const double period = config.control_period;
   const double duration = config.duration < 0.0 ? reference.duration() : config.duration;
   const long long last_sample = std::llround(duration / period);  // K
@@ -151,6 +160,20 @@ SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
     }
     if (k == last_sample) break;  // no plant step after the last sample
     loop.actuator->apply(tensions, input);
+    // A mode too fast to resolve (a stiff cable on an almost massless drum) would make this one
+    // period take hours: stop, and say why.
+    if (const int substeps = plant.substeps_for(period, config.substeps);
+        substeps > kMaxSubstepsPerPeriod) {
+      result.status = SimulationStatus::diverged;
+      result.message = "the plant needs " +
+                       (substeps == std::numeric_limits<int>::max() ? std::string("over 2e9")
+                                                                    : std::to_string(substeps)) +
+                       " integration steps per control period after t = " + format_number(t) +
+                       " s to resolve its fastest mode, " +
+                       "above the limit of " + std::to_string(kMaxSubstepsPerPeriod) +
+                       " (a cable too stiff for its drum's inertia; see docs/plant.md)";
+      break;
+    }
     try {
       plant.advance(t, period, config.substeps, input, config.disturbances);
     } catch (const ArgumentError& e) {

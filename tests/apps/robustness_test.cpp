@@ -242,6 +242,76 @@ TEST(RobustnessScenarioFiles, EveryBadScenarioIsRefusedInOneLine) {
   for (const FileCase& c : cases) run_file_case(c);
 }
 
+// Issue #27: misuse that once gave an internal message (exit 1) or a hang.
+TEST(RobustnessScenarioFiles, AbsurdMagnitudesAreRefusedNamingTheField) {
+  const std::string s = scenario_with_local_robot();
+  const std::string as_built = slurp(cdpr::test::source_dir() + "/scenarios/paper_as_built.yaml");
+  const std::string plant = as_built.substr(as_built.find("plant:"));
+  const std::vector<FileCase> cases = {
+      // Once "compute_cable_state: cable 0 has zero length" (exit 1).
+      {"kalman_force_sigma_1e300", "",
+       replaced(s, "max_tension_rate: 8.0e5}",
+                "max_tension_rate: 8.0e5, estimator: kalman, kalman: {initial_force_sigma: 1e300}}"),
+       "mpc", "controllers.mpc.kalman.initial_force_sigma"},
+      // Once "RateLimitedSolver::solve: g is not finite" (exit 1).
+      {"weight_pose_1e308", "", replaced(s, "weight_pose: 6.0e9", "weight_pose: 1e308"), "mpc",
+       "controllers.mpc.weight_pose"},
+      // Once a hang with nothing on stderr: 1.4 million sub-steps per control period.
+      {"drum_inertia_1e-15", "",
+       s + replaced(plant, "inertia: 0.01", "inertia: 1.0e-15"), "smc",
+       "plant.winches.inertia"},
+      {"robot_name_not_utf8", replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"),
+       "", "", "name"},
+  };
+  for (const FileCase& c : cases) run_file_case(c);
+}
+
+TEST(RobustnessArguments, OutputPathsInTheWayAreNamedWithTheRealReason) {
+  const fs::path dir = case_dir("out_in_the_way");
+  const std::string scenario = quote(cdpr::test::example_scenario());
+  write(dir / "a_file", "not a folder\n");
+  // A folder where timeseries.csv goes: once "cannot rename into place (Success)".
+  fs::create_directories(dir / "out" / "timeseries.csv" / "keep");
+  const Output blocked = run("simulate " + scenario + " --controller smc --quiet --out " +
+                             quote((dir / "out").string()));
+  expect_clean_refusal(blocked, dir / "none", "timeseries.csv", "folder_in_the_way");
+  EXPECT_EQ(blocked.status, 2) << blocked.err;
+  EXPECT_EQ(blocked.err.find("Success"), std::string::npos) << blocked.err;
+  EXPECT_NE(blocked.err.find("folder in the way"), std::string::npos) << blocked.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
+  // --out naming an existing file: refused before the run, as bad input.
+  const Output file = run("simulate " + scenario + " --controller smc --quiet --out " +
+                          quote((dir / "a_file").string()));
+  expect_clean_refusal(file, dir / "none", "an existing file", "out_is_a_file");
+  EXPECT_EQ(file.status, 2) << file.err;
+}
+
+TEST(RobustnessRobotFiles, NonUtf8CasprNameIsRefusedAndNothingWritten) {
+  // Once written as a robot file (exit 0) that then broke inspect, compare and workspace (exit 1
+  // with the JSON library's message) and left a workspace.csv without its summary.json.
+  const fs::path dir = case_dir("caspr_not_utf8");
+  const std::string caspr = cdpr::test::source_dir() + "/tests/io/data/caspr/";
+  write(dir / "bodies.xml", replaced(slurp(caspr + "CoGiRo_bodies.xml"), "name=\"CoGiRo\"",
+                                     "name=\"Co\xff\xfeGi\xfd\""));
+  const fs::path robot = dir / "robot.yaml";
+  const Output o = run("import caspr " + quote((dir / "bodies.xml").string()) + " " +
+                       quote(caspr + "CoGiRo_cables.xml") + " --out " + quote(robot.string()));
+  expect_clean_refusal(o, dir / "none", "link_rigid@name", "import");
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find("bodies.xml"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("UTF-8"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(robot));
+  // The same name in a robot file: workspace refuses it before writing anything.
+  write(robot, replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"));
+  const fs::path out = dir / "workspace";
+  const Output w = run("workspace " + quote(robot.string()) +
+                       " --box 1 3 -1 1 3 5 --step 1 --no-figures --quiet --out " +
+                       quote(out.string()));
+  expect_clean_refusal(w, out, "name", "workspace");
+  EXPECT_EQ(w.status, 2) << w.err;
+  EXPECT_FALSE(fs::exists(out / "workspace.csv"));
+}
+
 TEST(RobustnessScenarioFiles, InfeasibleTaskNamesTheScenarioTimeAndPose) {
   const fs::path dir = case_dir("infeasible_message");
   write(dir / "robot.yaml", robot_text());

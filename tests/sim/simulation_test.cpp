@@ -14,6 +14,9 @@
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
+#include "cdpr/sim/actuator.hpp"
+#include "cdpr/sim/elastic_plant.hpp"
+#include "cdpr/sim/sensor.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
 #include "sim/paper_setup.hpp"
 #include "support/matrix_compare.hpp"
@@ -253,6 +256,76 @@ TEST(Simulate, ObserversSeeEveryTickAndProgressComesInTenths) {
   EXPECT_NEAR(fractions.back(), 1.0, 1e-12);
 }
 
+// A poll that counts its calls and, when asked to, stops the run at its n-th call (as the Python
+// binding raises KeyboardInterrupt out of a long control period).
+struct CountingPoll final : SubstepPoll {
+  long long calls = 0;
+  long long stop_at = -1;
+  struct Stop {};
+  void poll() override {
+    if (++calls == stop_at) throw Stop{};
+  }
+};
+
+TEST(Simulate, TheSubstepPollIsAskedInsideLongControlPeriods) {
+  const auto model = test::standin_robot();
+  const trajectory::LineTrajectory reference = hold_trajectory(0.003);  // 4 samples, 3 periods
+  HoldController controller(model);
+  SimulationConfig config;
+  config.substeps = 5 * kSubstepsPerPoll + 7;
+  RigidPlant plant(*model);
+  IdealActuator actuator;
+  ExactSensor sensor;
+  CountingPoll poll;
+  Loop loop{&plant, &actuator, &sensor, 0, &poll};
+  const SimulationResult done = simulate(loop, reference, controller, config);
+  EXPECT_EQ(done.status, SimulationStatus::completed);
+  // Before sub-steps 1024, 2048, ..., 5120 of each of the 3 periods; never before the first.
+  EXPECT_EQ(poll.calls, 3 * 5);
+  EXPECT_EQ(plant.substep_poll(), nullptr) << "the loop's poll outlived the run";
+  // A poll that throws ends the run inside the first control period: the controller stepped once.
+  CountingPoll stopper;
+  stopper.stop_at = 2;
+  loop.substep_poll = &stopper;
+  HoldController stopped(model);
+  EXPECT_THROW(simulate(loop, reference, stopped, config), CountingPoll::Stop);
+  EXPECT_EQ(stopped.times.size(), 1u);
+  EXPECT_EQ(plant.substep_poll(), nullptr);
+  // The same run without a poll: bit-identical to the polled one.
+  config.substeps = 10;
+  loop.substep_poll = nullptr;
+  HoldController plain(model);
+  const SimulationResult unpolled = simulate(loop, reference, plain, config);
+  loop.substep_poll = &poll;
+  HoldController polled(model);
+  const SimulationResult with_poll = simulate(loop, reference, polled, config);
+  EXPECT_EQ(unpolled.record.pose.back(), with_poll.record.pose.back());
+}
+
+TEST(Simulate, APlantTooStiffToResolveStopsWithAStatusNotAHang) {
+  // A drum of 1e-15 kg*m^2 on EA = 2e6 N cables (issue #27): its cable mode needs ~1.4 million
+  // sub-steps per millisecond, hours for a run. The loop stops before integrating the first period.
+  const auto model = test::standin_robot();
+  WinchSettings winch;
+  winch.drum_radius = 0.05;
+  winch.inertia = 1e-15;
+  ElasticPlant plant(*model, {VectorX::Constant(8, 2e6), 0.0}, winch);
+  WinchDrive drive(winch.drum_radius, winch.max_torque);
+  ExactSensor sensor;
+  Loop loop{&plant, &drive, &sensor, 0};
+  const trajectory::LineTrajectory reference = hold_trajectory(1.0);
+  HoldController controller(model);
+  const SimulationResult result = simulate(loop, reference, controller, SimulationConfig{});
+  EXPECT_EQ(result.status, SimulationStatus::diverged);
+  EXPECT_EQ(result.stop_time, 0.0);
+  EXPECT_EQ(controller.times.size(), 1u);
+  EXPECT_NE(result.message.find("integration steps per control period"), std::string::npos)
+      << result.message;
+  EXPECT_GT(plant.substeps_for(1e-3, 10), kMaxSubstepsPerPeriod);
+  // advance() itself refuses such a period (a caller stepping the plant by hand).
+  EXPECT_THROW(plant.advance(0.0, 1e-3, 10, VectorX::Zero(8), {}), ArgumentError);
+}
+
 TEST(Simulate, RejectsAnInvalidConfig) {
   const auto model = test::standin_robot();
   const trajectory::LineTrajectory reference = hold_trajectory(1.0);
@@ -262,6 +335,8 @@ TEST(Simulate, RejectsAnInvalidConfig) {
   EXPECT_THROW(simulate(*model, reference, controller, config), ArgumentError);
   config = SimulationConfig{};
   config.substeps = 0;
+  EXPECT_THROW(simulate(*model, reference, controller, config), ArgumentError);
+  config.substeps = kMaxSubstepsPerPeriod + 1;  // hours per control period, resolving nothing
   EXPECT_THROW(simulate(*model, reference, controller, config), ArgumentError);
   EXPECT_EQ(to_string(SimulationStatus::completed), "completed");
 }

@@ -12,6 +12,11 @@ namespace cdpr::io {
 //! Throws cdpr::Error on I/O failure.
 void write_file_atomic(const std::string& path, const std::string& contents);
 
+//! Creates the output folder `dir` (and its parents) unless it exists. A path that is taken by
+//! something else (an existing file, a device) throws InputError naming it and what was expected;
+//! another failure (permissions, a full disk) throws cdpr::Error with the system's reason.
+void create_output_folder(const std::string& dir);
+
 //! timeseries.csv: the contract's columns, then solver diagnostics columns.
 std::string timeseries_csv(const sim::Record& record);
 

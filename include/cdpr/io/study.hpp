@@ -14,6 +14,8 @@ namespace cdpr::io {
 struct RunOptions {
   std::function<void(const sim::SimulationProgress&)> on_progress;  //!< after each tenth
   std::vector<sim::TickObserver*> observers;  //!< see every tick (e.g. the QP dump)
+  //! Asked inside long control periods (every sim::kSubstepsPerPoll sub-steps); may throw.
+  sim::SubstepPoll* substep_poll = nullptr;
 };
 
 struct RunOutput {

@@ -12,6 +12,26 @@
 
 namespace cdpr::sim {
 
+//! Asked by a plant during long integrations, so that a caller can stop a run inside one control
+//! period (a Python Ctrl-C with millions of sub-steps): advance() calls poll() before every
+//! kSubstepsPerPoll-th integration step after the first. poll() may throw to abandon the run; the
+//! exception leaves advance() and simulate() as it is.
+class SubstepPoll {
+ public:
+  virtual ~SubstepPoll() = default;
+  virtual void poll() = 0;
+};
+
+//! Integration steps between two polls: a power of two, so that the check in the sub-step loop is
+//! a mask and a branch (≈ 1 ms of the stiffest shipped plant between polls).
+inline constexpr int kSubstepsPerPoll = 1024;
+
+//! The most integration steps one control period may take. A plant whose stiffest mode needs more
+//! (a stiff cable on an almost massless drum) cannot be resolved in any useful time: simulate()
+//! stops the run there with a status and a message instead of running for hours, and advance()
+//! refuses such a period (ArgumentError) when called directly.
+inline constexpr int kMaxSubstepsPerPeriod = 100000;
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -38,6 +58,10 @@ class Plant {
     return requested;
   }
 
+  //! The poll advance() asks during long integrations (nullptr: none). Not owned.
+  void set_substep_poll(SubstepPoll* poll) { substep_poll_ = poll; }
+  SubstepPoll* substep_poll() const { return substep_poll_; }
+
   //! True when the whole state is finite.
   virtual bool state_is_finite() const = 0;
 
@@ -50,8 +74,16 @@ class Plant {
   virtual const VectorX& encoder_length_changes() const { return no_values_; }
   virtual const VectorX& encoder_length_change_rates() const { return no_values_; }
 
+ protected:
+  //! For advance(): before integration step `substep`, asks the poll on every kSubstepsPerPoll-th.
+  void poll_before_substep(int substep) const {
+    if ((substep & (kSubstepsPerPoll - 1)) == 0 && substep > 0 && substep_poll_ != nullptr)
+      substep_poll_->poll();
+  }
+
  private:
   VectorX no_values_;
+  SubstepPoll* substep_poll_ = nullptr;
 };
 
 }  // namespace cdpr::sim

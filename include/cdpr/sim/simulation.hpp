@@ -30,7 +30,7 @@ namespace cdpr::sim {
 
 struct SimulationConfig {
   double control_period = 1e-3;  //!< s
-  int substeps = 10;             //!< RK4 steps of the plant per control period (at least)
+  int substeps = 10;  //!< RK4 steps of the plant per control period (at least; ≤ kMaxSubstepsPerPeriod)
   double duration = -1.0;        //!< s; < 0: the trajectory's duration (motion + hold)
   std::vector<Disturbance> disturbances;
   //! Divergence guard: the run stops with SimulationStatus::diverged when the translation error
@@ -60,11 +60,15 @@ struct Loop {
   Actuator* actuator = nullptr;  //!< required
   Sensor* sensor = nullptr;      //!< required
   int delay_steps = 0;           //!< control periods between a measurement and its tension
+  //! Asked by the plant inside long control periods (Plant::set_substep_poll); may be nullptr.
+  SubstepPoll* substep_poll = nullptr;
 };
 
 //! Runs the closed loop from rest at the trajectory's start pose; the record holds the true
-//! state. Throws cdpr::ArgumentError on an invalid config (non-positive period, substeps < 1,
-//! negative delay) or a controller designed for another control period.
+//! state. Throws cdpr::ArgumentError on an invalid config (non-positive period, substeps outside
+//! [1, kMaxSubstepsPerPeriod], negative delay) or a controller designed for another control
+//! period. A period whose plant needs more than kMaxSubstepsPerPeriod integration steps stops the
+//! run (SimulationStatus::diverged, the message says why) before it is integrated.
 SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
                           control::Controller& controller, const SimulationConfig& config,
                           std::span<TickObserver* const> observers = {});

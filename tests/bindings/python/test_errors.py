@@ -1,9 +1,13 @@
 """Bad files, bad shapes and bad types raise the documented exceptions, never crash."""
+import _thread
+import threading
+import time
+
 import numpy as np
 import pytest
 
 import cdpr
-from conftest import STANDIN, run_cli, short_paper_scenario
+from conftest import PAPER, REPO, STANDIN, run_cli, short_paper_scenario
 
 POSE = [2.0, -0.5, 4.2, 0.0, 0.0, 0.0]
 
@@ -97,3 +101,56 @@ def test_loop_misuse_raises(tmp_path):
         scenario.duration = -1.0
     with pytest.raises(ValueError):
         scenario.mpc_horizon = 0
+
+
+# Issue #27: misuse that once hung, arrived late or ended in an internal message.
+
+def test_absurd_substeps_are_refused_where_set():
+    scenario = cdpr.load_scenario(str(PAPER))
+    for bad in (0, 10**7, 10**12):
+        with pytest.raises(ValueError, match="substeps"):
+            scenario.substeps = bad
+    scenario.substeps = 100000  # the most a control period may take
+    assert scenario.substeps == 100000
+
+
+def test_ctrl_c_arrives_inside_a_long_control_period():
+    # 100000 sub-steps per control period: each period is a long integration, and the interrupt
+    # is polled inside it (every 1024 sub-steps), not only between periods.
+    scenario = cdpr.load_scenario(str(PAPER))
+    scenario.substeps = 100000
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        cdpr.simulate(scenario, "smc")
+    timer.join()
+    assert time.monotonic() - start < 10.0  # a hang guard, not a timing measurement
+
+
+@pytest.mark.parametrize("key, text, field", [
+    ("inertia", "inertia: 1.0e-15", "plant.winches.inertia"),
+    ("kalman", "max_tension_rate: 8.0e5, estimator: kalman, kalman: {initial_force_sigma: 1e300}",
+     "controllers.mpc.kalman.initial_force_sigma"),
+    ("weight_pose", "weight_pose: 1e308", "controllers.mpc.weight_pose"),
+])
+def test_absurd_magnitudes_raise_input_error_naming_the_field(tmp_path, key, text, field):
+    as_built = (REPO / "scenarios" / "paper_as_built.yaml").read_text()
+    as_built = as_built.replace("robot: ../robots/", f"robot: {REPO / 'robots'}/")
+    original = {"inertia": "inertia: 0.01", "kalman": "max_tension_rate: 8.0e5",
+                "weight_pose": "weight_pose: 6.0e9"}[key]
+    assert original in as_built
+    path = tmp_path / "absurd.yaml"
+    path.write_text(as_built.replace(original, text, 1))
+    with pytest.raises(cdpr.InputError, match=field.replace(".", r"\.")):
+        cdpr.load_scenario(str(path))
+
+
+def test_a_robot_name_that_is_not_utf8_is_refused_with_a_readable_message(tmp_path):
+    bad = tmp_path / "latin1.yaml"
+    bad.write_bytes(STANDIN.read_bytes().replace(b"name: hephaestus-standin",
+                                                 b'name: "Co\xff\xfeGi\xfd"'))
+    with pytest.raises(cdpr.InputError) as error:
+        cdpr.load_robot(str(bad))
+    message = str(error.value)  # a str: the bad bytes are shown escaped
+    assert "name" in message and "UTF-8" in message and "\\xff" in message
