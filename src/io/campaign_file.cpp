@@ -135,7 +135,12 @@ std::vector<std::string> read_options(const YAML::Node& list, const std::string&
   if (!list.IsSequence() || list.size() < min_size)
     fail(list, field, "a list of at least " + std::to_string(min_size) + " values", file);
   std::vector<std::string> out;
-  for (const YAML::Node& item : list) out.push_back(flow_yaml(item));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    // The option's text goes into runs.csv and the variant scenarios: UTF-8, like every text.
+    if (list[i].IsScalar())
+      require_utf8(list[i].Scalar(), index_path(field, i), file, line_of(list[i]));
+    out.push_back(flow_yaml(list[i]));
+  }
   return out;
 }
 
@@ -316,6 +321,7 @@ Campaign load_campaign(const std::string& file) {
       require_map(n, "vary", file);
       for (const auto& kv : n) {
         const std::string p = kv.first.as<std::string>();
+        require_utf8(p, "vary", file, line_of(kv.first));  // a column name of runs.csv
         c.vary.push_back(read_rule(p, kv.second, file));
       }
     }

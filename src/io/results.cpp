@@ -4,8 +4,8 @@
 
 #include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -53,15 +53,18 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
 void create_output_folder(const std::string& dir) {
   std::error_code ec;
   if (fs::is_directory(dir, ec)) return;
-  const std::string expected = "an output folder (an existing one, or a path where one can be created)";
+  const std::string expected =
+      "an output folder (an existing one, or a path where one can be created)";
   // The first part of the path that exists decides: a file there can never hold a folder.
   for (fs::path p = fs::path(dir).lexically_normal(); !p.empty(); p = p.parent_path()) {
     const fs::file_status status = fs::status(p, ec);
     if (fs::exists(status) && !fs::is_directory(status)) {
-      const std::string what = fs::is_regular_file(status) ? "an existing file" : "an existing non-folder";
-      throw InputError("", p.string() == fs::path(dir).lexically_normal().string()
-                               ? what
-                               : what + " at " + p.string(),
+      const std::string what =
+          fs::is_regular_file(status) ? "an existing file" : "an existing non-folder";
+      throw InputError("",
+                       p.string() == fs::path(dir).lexically_normal().string()
+                           ? what
+                           : what + " at " + p.string(),
                        expected, dir);
     }
     if (fs::exists(status) || p == p.parent_path()) break;

@@ -44,10 +44,9 @@ VectorX read_gain(const YAML::Node& node, const std::string& field, const std::s
                   Eigen::Index n, double lower, bool strict, const std::string& unit,
                   const std::string& size_meaning, double upper = kMaxGain) {
   const bool bounded = std::isfinite(upper);
-  const std::string bound =
-      bounded ? std::string("in ") + (strict ? "(" : "[") + format_number(lower) + ", " +
-                    format_number(upper) + "]"
-              : std::string(strict ? "> " : ">= ") + format_number(lower);
+  const std::string bound = bounded ? std::string("in ") + (strict ? "(" : "[") +
+                                          format_number(lower) + ", " + format_number(upper) + "]"
+                                    : std::string(strict ? "> " : ">= ") + format_number(lower);
   const std::string expected = "a number " + bound + " or a list of " + std::to_string(n) +
                                " numbers " + bound + " (" + size_meaning + "; " + unit + ")";
   const auto entry = [&](const YAML::Node& item, const std::string& item_field) {
@@ -66,8 +65,7 @@ VectorX read_gain(const YAML::Node& node, const std::string& field, const std::s
 }
 
 Vector6 read_gain6(const YAML::Node& node, const std::string& field, const std::string& file,
-                   double lower, bool strict, const std::string& unit,
-                   double upper = kMaxGain) {
+                   double lower, bool strict, const std::string& unit, double upper = kMaxGain) {
   return read_gain(node, field, file, 6, lower, strict, unit, "one per pose coordinate", upper);
 }
 
@@ -287,8 +285,7 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   read("velocity_noise", o.velocity_noise, 0.0, 1e3, "m/s and rad/s; 0: the twist is not measured");
   if (o.velocity_noise != 0.0 && o.velocity_noise < 1e-9)
     fail(optional(kalman, "velocity_noise"), child_path(kpath, "velocity_noise"),
-         "0 (the twist is not measured) or a finite number in [1e-09, 1000] (m/s and rad/s)",
-         file);
+         "0 (the twist is not measured) or a finite number in [1e-09, 1000] (m/s and rad/s)", file);
   read("acceleration_noise", o.acceleration_noise, 0.0, 1e4, "m/s^2 and rad/s^2");
   read("force_rate", o.force_rate, 0.0, 1e7, "N/sqrt(s)");
   read("moment_rate", o.moment_rate, 0.0, 1e7, "N*m/sqrt(s)");

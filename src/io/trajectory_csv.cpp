@@ -64,7 +64,8 @@ std::vector<trajectory::TimedPose> parse_trajectory_csv(const std::string& text,
   int line_number = 0, last_data_line = 0;
   // Spreadsheets save "CSV UTF-8" with a byte-order mark: it is not part of the header.
   constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
-  std::size_t start = std::string_view(text).starts_with(kByteOrderMark) ? kByteOrderMark.size() : 0;
+  std::size_t start =
+      std::string_view(text).starts_with(kByteOrderMark) ? kByteOrderMark.size() : 0;
   const std::string header_text = "the header t,x,y,z,roll,pitch,yaw";
   while (start <= text.size()) {
     const std::size_t newline = text.find('\n', start);

@@ -290,9 +290,8 @@ double read_number_at_least(const YAML::Node& node, const std::string& field,
   return value;
 }
 
-double read_number_within(const YAML::Node& node, const std::string& field,
-                          const std::string& file, double lower, bool strict, double upper,
-                          const std::string& unit) {
+double read_number_within(const YAML::Node& node, const std::string& field, const std::string& file,
+                          double lower, bool strict, double upper, const std::string& unit) {
   const std::string expected = std::string("a finite number in ") + (strict ? "(" : "[") +
                                format_number(lower) + ", " + format_number(upper) + "]" +
                                (unit.empty() ? "" : " (" + unit + ")");

@@ -77,9 +77,8 @@ double read_number_at_least(const YAML::Node& node, const std::string& field,
 //! A finite number in [lower, upper] ((lower, upper] when strict): the plausible range of a
 //! magnitude, so that no finite value reaches the numerics as an overflow or a zero ("a finite
 //! number in (0, 1e+09] (N)").
-double read_number_within(const YAML::Node& node, const std::string& field,
-                          const std::string& file, double lower, bool strict, double upper,
-                          const std::string& unit = {});
+double read_number_within(const YAML::Node& node, const std::string& field, const std::string& file,
+                          double lower, bool strict, double upper, const std::string& unit = {});
 //! An integer (plain decimal digits; 2.5 or 1e3 are rejected).
 long long read_integer(const YAML::Node& node, const std::string& field, const std::string& file);
 //! true/false.

@@ -169,8 +169,8 @@ SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
                        (substeps == std::numeric_limits<int>::max() ? std::string("over 2e9")
                                                                     : std::to_string(substeps)) +
                        " integration steps per control period after t = " + format_number(t) +
-                       " s to resolve its fastest mode, " +
-                       "above the limit of " + std::to_string(kMaxSubstepsPerPeriod) +
+                       " s to resolve its fastest mode, above the limit of " +
+                       std::to_string(kMaxSubstepsPerPeriod) +
                        " (a cable too stiff for its drum's inertia; see docs/plant.md)";
       break;
     }

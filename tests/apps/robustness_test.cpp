@@ -250,18 +250,18 @@ TEST(RobustnessScenarioFiles, AbsurdMagnitudesAreRefusedNamingTheField) {
   const std::vector<FileCase> cases = {
       // Once "compute_cable_state: cable 0 has zero length" (exit 1).
       {"kalman_force_sigma_1e300", "",
-       replaced(s, "max_tension_rate: 8.0e5}",
-                "max_tension_rate: 8.0e5, estimator: kalman, kalman: {initial_force_sigma: 1e300}}"),
+       replaced(
+           s, "max_tension_rate: 8.0e5}",
+           "max_tension_rate: 8.0e5, estimator: kalman, kalman: {initial_force_sigma: 1e300}}"),
        "mpc", "controllers.mpc.kalman.initial_force_sigma"},
       // Once "RateLimitedSolver::solve: g is not finite" (exit 1).
       {"weight_pose_1e308", "", replaced(s, "weight_pose: 6.0e9", "weight_pose: 1e308"), "mpc",
        "controllers.mpc.weight_pose"},
       // Once a hang with nothing on stderr: 1.4 million sub-steps per control period.
-      {"drum_inertia_1e-15", "",
-       s + replaced(plant, "inertia: 0.01", "inertia: 1.0e-15"), "smc",
+      {"drum_inertia_1e-15", "", s + replaced(plant, "inertia: 0.01", "inertia: 1.0e-15"), "smc",
        "plant.winches.inertia"},
-      {"robot_name_not_utf8", replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"),
-       "", "", "name"},
+      {"robot_name_not_utf8", replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"), "",
+       "", "name"},
   };
   for (const FileCase& c : cases) run_file_case(c);
 }
@@ -304,9 +304,9 @@ TEST(RobustnessRobotFiles, NonUtf8CasprNameIsRefusedAndNothingWritten) {
   // The same name in a robot file: workspace refuses it before writing anything.
   write(robot, replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"));
   const fs::path out = dir / "workspace";
-  const Output w = run("workspace " + quote(robot.string()) +
-                       " --box 1 3 -1 1 3 5 --step 1 --no-figures --quiet --out " +
-                       quote(out.string()));
+  const Output w =
+      run("workspace " + quote(robot.string()) +
+          " --box 1 3 -1 1 3 5 --step 1 --no-figures --quiet --out " + quote(out.string()));
   expect_clean_refusal(w, out, "name", "workspace");
   EXPECT_EQ(w.status, 2) << w.err;
   EXPECT_FALSE(fs::exists(out / "workspace.csv"));

@@ -1,7 +1,7 @@
 // Every numeric key of a scenario set to an absurd magnitude (±1e300, 1e-300, 0, 1e308 and
-// seeded random powers of ten): the file is refused with an InputError naming that key, or the run ends
-// with a status (completed or diverged) and its outputs can be written. Never another exception
-// (the CLI's exit 1 with an internal message), a crash or a hang.
+// seeded random powers of ten): the file is refused with an InputError naming that key, or the run
+// ends with a status (completed or diverged) and its outputs can be written. Never another
+// exception (the CLI's exit 1 with an internal message), a crash or a hang.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -87,13 +87,15 @@ void collect(const YAML::Node& node, const std::string& path,
   if (node.IsMap()) {
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
-      collect(entry.second, path.empty() ? key : path + "." + key,
-              [get, key](YAML::Node root) { return get(root)[key]; }, out);
+      collect(
+          entry.second, path.empty() ? key : path + "." + key,
+          [get, key](YAML::Node root) { return get(root)[key]; }, out);
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i)
-      collect(node[i], path + "[" + std::to_string(i) + "]",
-              [get, i](YAML::Node root) { return get(root)[i]; }, out);
+      collect(
+          node[i], path + "[" + std::to_string(i) + "]",
+          [get, i](YAML::Node root) { return get(root)[i]; }, out);
   } else if (node.IsScalar()) {
     double value = 0.0;
     if (YAML::convert<double>::decode(node, value)) out.push_back({path, get});
@@ -102,7 +104,8 @@ void collect(const YAML::Node& node, const std::string& path,
 
 std::vector<NumericKey> numeric_keys(const YAML::Node& document) {
   std::vector<NumericKey> keys;
-  collect(document, "", [](YAML::Node root) { return root; }, keys);
+  collect(
+      document, "", [](YAML::Node root) { return root; }, keys);
   return keys;
 }
 

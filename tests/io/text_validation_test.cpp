@@ -2,13 +2,16 @@
 // CASPR models are checked where they are read, against an independent UTF-8 encoder; a CSV saved
 // with a byte-order mark reads as the same CSV without it.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/campaign_file.hpp"
 #include "cdpr/io/caspr_import.hpp"
 #include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/trajectory_csv.hpp"
@@ -58,9 +61,9 @@ TEST(TextValidation, EveryEncodedCodePointIsAcceptedAsARobotName) {
   std::uniform_int_distribution<std::uint32_t> code(0xa0, 0x10ffff);
   for (int k = 0; k < 300; ++k) {
     char32_t c = code(random);
-    if (c >= 0xd800 && c <= 0xdfff) continue;   // surrogates are not characters
-    if (c == 0xfeff || c == 0x85) continue;      // YAML reads these as a BOM / line break
-    if (c >= 0x2028 && c <= 0x2029) continue;    // likewise
+    if (c >= 0xd800 && c <= 0xdfff) continue;  // surrogates are not characters
+    if (c == 0xfeff || c == 0x85) continue;    // YAML reads these as a BOM / line break
+    if (c >= 0x2028 && c <= 0x2029) continue;  // likewise
     const std::string name = "robot " + encode(c) + " " + encode(0x20ac);
     const model::RobotDescription d = parse_robot_description(robot_named(name), "named.yaml");
     EXPECT_EQ(d.name, name) << "U+" << std::hex << static_cast<std::uint32_t>(c);
@@ -69,13 +72,13 @@ TEST(TextValidation, EveryEncodedCodePointIsAcceptedAsARobotName) {
 
 TEST(TextValidation, MalformedUtf8NamesAreRefusedNamingTheField) {
   const char* const malformed[] = {
-      "Co\xff\xfeGi\xfd",  // Latin-1 bytes (the CASPR name)
-      "\xc0\xaf",          // overlong "/"
-      "\xe0\x80\xaf",      // overlong, 3 bytes
-      "\xed\xa0\x80",      // a UTF-16 surrogate, U+D800
-      "\xf4\x90\x80\x80",  // above U+10FFFF
-      "ab\xe2\x82",        // a sequence cut short
-      "\x80",              // a lone continuation byte
+      "Co\xff\xfeGi\xfd",      // Latin-1 bytes (the CASPR name)
+      "\xc0\xaf",              // overlong "/"
+      "\xe0\x80\xaf",          // overlong, 3 bytes
+      "\xed\xa0\x80",          // a UTF-16 surrogate, U+D800
+      "\xf4\x90\x80\x80",      // above U+10FFFF
+      "ab\xe2\x82",            // a sequence cut short
+      "\x80",                  // a lone continuation byte
       "\xf8\x88\x80\x80\x80",  // a 5-byte form
   };
   for (const char* bad : malformed) {
@@ -111,6 +114,33 @@ TEST(TextValidation, CasprNameThatIsNotUtf8IsTheBodiesFilesError) {
             "CoGiRo");
 }
 
+TEST(TextValidation, CampaignTextThatIsNotUtf8IsRefusedNamingTheField) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("cdpr_text_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string head = "scenario: " + test::example_scenario() +
+                           "\ncontrollers: [smc]\nseed: 1\nvary:\n";
+  const struct {
+    std::string vary, field;
+  } cases[] = {
+      {"  plant.perturb.mass_scale: {values: [1.0]}\n  \"x\xff\": {values: [1.0]}\n", "vary"},
+      {"  controllers.mpc.model: {values: [lti, \"lt\xfe\"]}\n",
+       "vary.controllers.mpc.model.values[1]"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = (dir / "campaign.yaml").string();
+    std::ofstream(path, std::ios::binary) << head << c.vary;
+    try {
+      (void)load_campaign(path);
+      ADD_FAILURE() << "accepted " << c.vary;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_EQ(e.expected(), "UTF-8 text") << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(TextValidation, ATrajectoryCsvWithAByteOrderMarkReadsAsWithout) {
   const std::string csv =
       "t,x,y,z,roll,pitch,yaw\n0,2,-1,4,0,0,0\n0.5,2,-0.9,4.1,0,0,0.01\n1,2,-0.8,4.2,0,0,0.02\n";
@@ -122,8 +152,9 @@ TEST(TextValidation, ATrajectoryCsvWithAByteOrderMarkReadsAsWithout) {
     EXPECT_EQ(marked[i].pose, plain[i].pose);
   }
   // Only at the start: a mark inside the header is not one, and the message shows what is there.
-  EXPECT_THROW(parse_trajectory_csv("t,x,\xEF\xBB\xBFy,z,roll,pitch,yaw\n" + csv.substr(23), "in.csv"),
-               InputError);
+  EXPECT_THROW(
+      parse_trajectory_csv("t,x,\xEF\xBB\xBFy,z,roll,pitch,yaw\n" + csv.substr(23), "in.csv"),
+      InputError);
   // A header that is not UTF-8 is shown escaped (a message must be text).
   try {
     (void)parse_trajectory_csv("t,\xff,y,z,roll,pitch,yaw\n0,0,0,0,0,0,0\n", "latin1.csv");

@@ -321,7 +321,7 @@ TEST(Simulate, APlantTooStiffToResolveStopsWithAStatusNotAHang) {
   EXPECT_EQ(controller.times.size(), 1u);
   EXPECT_NE(result.message.find("integration steps per control period"), std::string::npos)
       << result.message;
-  EXPECT_GT(plant.substeps_for(1e-3, 10), kMaxSubstepsPerPeriod);
+  EXPECT_GT(plant.substeps_for(1e-3, 10), 10 * kMaxSubstepsPerPeriod) << result.message;
   // advance() itself refuses such a period (a caller stepping the plant by hand).
   EXPECT_THROW(plant.advance(0.0, 1e-3, 10, VectorX::Zero(8), {}), ArgumentError);
 }

@@ -30,7 +30,7 @@ namespace cdpr::sim {
 
 struct SimulationConfig {
   double control_period = 1e-3;  //!< s
-  int substeps = 10;  //!< RK4 steps of the plant per control period (at least; ≤ kMaxSubstepsPerPeriod)
+  int substeps = 10;             //!< RK4 steps per control period (at least; ≤ 100000)
   double duration = -1.0;        //!< s; < 0: the trajectory's duration (motion + hold)
   std::vector<Disturbance> disturbances;
   //! Divergence guard: the run stops with SimulationStatus::diverged when the translation error
