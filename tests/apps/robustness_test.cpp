@@ -257,7 +257,7 @@ TEST(RobustnessScenarioFiles, AbsurdMagnitudesAreRefusedNamingTheField) {
       // Once "RateLimitedSolver::solve: g is not finite" (exit 1).
       {"weight_pose_1e308", "", replaced(s, "weight_pose: 6.0e9", "weight_pose: 1e308"), "mpc",
        "controllers.mpc.weight_pose"},
-      // Once a hang with nothing on stderr: 1.4 million sub-steps per control period.
+      // Once a hang with nothing on stderr: over a million sub-steps per control period.
       {"drum_inertia_1e-15", "", s + replaced(plant, "inertia: 0.01", "inertia: 1.0e-15"), "smc",
        "plant.winches.inertia"},
       {"robot_name_not_utf8", replaced(robot_text(), "name: ", "name: \"Co\xff\xfeGi\xfd\" #"), "",

@@ -303,7 +303,7 @@ TEST(Simulate, TheSubstepPollIsAskedInsideLongControlPeriods) {
 }
 
 TEST(Simulate, APlantTooStiffToResolveStopsWithAStatusNotAHang) {
-  // A drum of 1e-15 kg*m^2 on EA = 2e6 N cables (issue #27): its cable mode needs ~1.4 million
+  // A drum of 1e-15 kg*m^2 on EA = 2e6 N cables (issue #27): its cable mode needs over a million
   // sub-steps per millisecond, hours for a run. The loop stops before integrating the first period.
   const auto model = test::standin_robot();
   WinchSettings winch;
