@@ -5,6 +5,7 @@
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/plausibility.hpp"
 #include "cdpr/io/scenario_limits.hpp"
+#include "cdpr/sim/plant.hpp"
 #include "cdpr/trajectory/line_trajectory.hpp"
 #include "convert.hpp"
 
@@ -88,12 +89,12 @@ void bind_scenario(py::module_& m) {
           "substeps", [](const Scenario& s) { return s.data->simulation.substeps; },
           [](Scenario& s, const py::handle& value) {
             const long long v = to_integer(value, "substeps");
-            if (v < 1 || v > 1000000)
-              throw InputError("substeps", std::to_string(v), "an integer in [1, 1000000]",
+            if (v < 1 || v > sim::kMaxSubstepsPerPeriod)
+              throw InputError("substeps", std::to_string(v), "an integer in [1, " + std::to_string(sim::kMaxSubstepsPerPeriod) + "] (more integration steps per control period resolve nothing and take hours)",
                                s.data->path);
             edit(s).simulation.substeps = static_cast<int>(v);
           },
-          "RK4 steps of the plant per control period (at least)")
+          "RK4 steps of the plant per control period (at least; at most 100000)")
       .def_property(
           "start", [](const Scenario& s) { return to_numpy(s.data->trajectory.start); },
           [](Scenario& s, const py::handle& v) {

@@ -135,7 +135,12 @@ std::vector<std::string> read_options(const YAML::Node& list, const std::string&
   if (!list.IsSequence() || list.size() < min_size)
     fail(list, field, "a list of at least " + std::to_string(min_size) + " values", file);
   std::vector<std::string> out;
-  for (const YAML::Node& item : list) out.push_back(flow_yaml(item));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    // The option's text goes into runs.csv and the variant scenarios: UTF-8, like every text.
+    if (list[i].IsScalar())
+      require_utf8(list[i].Scalar(), index_path(field, i), file, line_of(list[i]));
+    out.push_back(flow_yaml(list[i]));
+  }
   return out;
 }
 
@@ -403,6 +408,7 @@ Campaign load_campaign(const std::string& file) {
       std::size_t runs = c.samples * c.controllers.size();
       for (const auto& kv : n) {
         const std::string p = kv.first.as<std::string>();
+        require_utf8(p, "vary", file, line_of(kv.first));  // a column name of runs.csv
         VaryRule rule = read_rule(p, kv.second, file);
         rule.line = line_of(kv.first);
         if (rule.kind == VaryKind::values) runs = capped_product(runs, rule.options_yaml.size());
