@@ -132,10 +132,29 @@ target_sources(cdpr_io PRIVATE ${replay_template_cpp})
 set_source_files_properties(${replay_template_cpp} PROPERTIES OBJECT_DEPENDS ${CDPR_REPLAY_TEMPLATE})
 target_include_directories(cdpr_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
 
+# The real-time runner and the robot simulator over UDP (`cdpr run`, `cdpr robot-sim`), above io.
+cdpr_add_layer(runtime DEPS io PRIVATE_LIBS nlohmann_json::nlohmann_json)
+
 add_library(cdpr_cdpr INTERFACE)
 add_library(cdpr::cdpr ALIAS cdpr_cdpr)
 set_target_properties(cdpr_cdpr PROPERTIES EXPORT_NAME cdpr)
-target_link_libraries(cdpr_cdpr INTERFACE cdpr_campaign)
+target_link_libraries(cdpr_cdpr INTERFACE cdpr_campaign cdpr_runtime)
+
+# The C API (include/cdpr/c/cdpr.h, docs/deployment.md): always one shared library, whatever
+# BUILD_SHARED_LIBS, so a C host (ROS node, S-function, EtherCAT master) links one file. It exports
+# only the cdpr_* functions (cmake/cdpr_c.map), so the C++ it contains cannot clash with a host's.
+add_library(cdpr_c SHARED src/c/cdpr.cpp)
+add_library(cdpr::c ALIAS cdpr_c)
+set_target_properties(cdpr_c PROPERTIES EXPORT_NAME c DEFINE_SYMBOL "" INSTALL_RPATH "$ORIGIN"
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(cdpr_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cdpr_c PRIVATE cdpr_io)
+target_link_options(cdpr_c PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/cdpr_c.map")
+set_property(TARGET cdpr_c APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cdpr_c.map)
+target_compile_definitions(cdpr_c PRIVATE CDPR_VERSION="${PROJECT_VERSION}")
+cdpr_set_warnings(cdpr_c)
 
 if(CDPR_BUILD_APPS)
   find_package(CLI11 REQUIRED)
@@ -174,7 +193,7 @@ endif()
 # Install and export, so another CMake project can `find_package(cdpr)`.
 include(CMakePackageConfigHelpers)
 get_property(cdpr_layers GLOBAL PROPERTY CDPR_LAYERS)
-install(TARGETS ${cdpr_layers} cdpr_cdpr EXPORT cdprTargets
+install(TARGETS ${cdpr_layers} cdpr_cdpr cdpr_c EXPORT cdprTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -190,3 +209,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdprConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/cdprConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdpr)
+# pkg-config for C hosts: `pkg-config --cflags --libs cdpr-c` (the C API's shared library).
+# Relocatable: the prefix is found from the .pc file's own folder (`cmake --install --prefix` works).
+file(RELATIVE_PATH cdpr_pc_to_prefix ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(cmake/cdpr-c.pc.in ${CMAKE_CURRENT_BINARY_DIR}/cdpr-c.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdpr-c.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

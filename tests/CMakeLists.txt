@@ -51,6 +51,20 @@ foreach(folder ${test_folders})
   endif()
 endforeach()
 
+# The C API's tests link its shared library (tests/c), and its C example is built here too, against
+# the build tree, for the test that compares its loop with `cdpr simulate` (tests/apps).
+if(TARGET cdpr_c_tests)
+  target_link_libraries(cdpr_c_tests PRIVATE cdpr_c)
+  target_compile_definitions(cdpr_c_tests PRIVATE CDPR_VERSION_EXPECTED="${PROJECT_VERSION}")
+endif()
+enable_language(C)
+add_executable(cdpr_c_example ${PROJECT_SOURCE_DIR}/examples/03_c_closed_loop.c)
+set_target_properties(cdpr_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_link_libraries(cdpr_c_example PRIVATE cdpr_c m)
+target_compile_options(cdpr_c_example PRIVATE -Wall -Wextra -pedantic
+                       $<$<BOOL:${CDPR_WARNINGS_AS_ERRORS}>:-Werror>)
+
 # The QP tests cross-check against Ipopt (Debian coinor-libipopt-dev), for the tests only.
 set(qp_test_libs "")
 if(CDPR_TESTS_WITH_IPOPT)
@@ -68,8 +82,9 @@ if(CDPR_BUILD_APPS)
   cdpr_add_layer_tests(apps)
   if(TARGET cdpr_apps_tests)
     target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_CLI_PATH="$<TARGET_FILE:cdpr_cli>"
+                               CDPR_C_EXAMPLE_PATH="$<TARGET_FILE:cdpr_c_example>"
                                CDPR_VERSION_EXPECTED="${PROJECT_VERSION}")
-    add_dependencies(cdpr_apps_tests cdpr_cli)
+    add_dependencies(cdpr_apps_tests cdpr_cli cdpr_c_example)
     if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
       target_compile_definitions(cdpr_apps_tests PRIVATE CDPR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     endif()

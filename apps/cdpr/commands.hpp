@@ -113,10 +113,26 @@ struct PredictionArgs {
 };
 int run_prediction(const PredictionArgs& args);
 
+struct RunArgs {
+  std::string scenario, controller, robot, out;
+  int max_missed_periods = 10;    // k: periods without a measurement before the safe stop
+  double startup_timeout = 30.0;  // s
+  bool quiet = false;
+};
+int run_realtime(const RunArgs& args);  // `cdpr run`
+
+struct RobotSimArgs {
+  std::string scenario, listen, out;
+  double startup_timeout = 60.0;  // s
+  bool quiet = false;
+};
+int run_robot_sim(const RobotSimArgs& args);
+
 //! Exit statuses.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // I/O or internal error
 inline constexpr int kExitBadInput = 2;  // a bad file, field or argument
 inline constexpr int kExitDiverged = 3;  // a simulation stopped early (partial results marked)
+inline constexpr int kExitSafeStop = 4;  // `cdpr run` ended in a safe stop
 
 }  // namespace cdpr::cli

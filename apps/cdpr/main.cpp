@@ -159,6 +159,33 @@ int main(int argc, char** argv) {
   bool campaign_no_figures = false;
   cmd_campaign->add_flag("--no-figures", campaign_no_figures, "skip summary.md and the figures");
 
+  RunArgs realtime;
+  auto* cmd_run = app.add_subcommand(
+      "run", "Run one controller in real time against a robot over UDP; write realtime.json");
+  cmd_run->add_option("scenario", realtime.scenario, "scenario file (YAML)")->required();
+  cmd_run
+      ->add_option("--controller", realtime.controller,
+                   "one of " + cdpr::io::controller_names_text())
+      ->required();
+  cmd_run->add_option("--robot", realtime.robot, "the robot, udp://HOST:PORT")->required();
+  cmd_run->add_option("--out", realtime.out, "output folder")->required();
+  cmd_run->add_option("--max-missed-periods", realtime.max_missed_periods,
+                      "k: periods without a measurement before the safe stop (default 10)");
+  cmd_run->add_option("--startup-timeout", realtime.startup_timeout,
+                      "s to wait for the robot's first measurement (default 30)");
+  cmd_run->add_flag("--quiet", realtime.quiet, "no summary line on stderr");
+
+  RobotSimArgs robot_sim;
+  auto* cmd_robot_sim = app.add_subcommand(
+      "robot-sim", "The scenario's plant in real time over UDP (the robot end of `cdpr run`)");
+  cmd_robot_sim->add_option("scenario", robot_sim.scenario, "scenario file (YAML)")->required();
+  cmd_robot_sim->add_option("--listen", robot_sim.listen, "udp://HOST:PORT to listen on")
+      ->required();
+  cmd_robot_sim->add_option("--out", robot_sim.out, "output folder")->required();
+  cmd_robot_sim->add_option("--startup-timeout", robot_sim.startup_timeout,
+                            "s to wait for a controller (default 60)");
+  cmd_robot_sim->add_flag("--quiet", robot_sim.quiet, "no summary line on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -188,6 +215,8 @@ int main(int argc, char** argv) {
     if (*cmd_ladder) return run_ladder(ladder);
     if (*cmd_campaign) return run_campaign(campaign);
     if (*cmd_pred) return run_prediction(prediction);
+    if (*cmd_run) return run_realtime(realtime);
+    if (*cmd_robot_sim) return run_robot_sim(robot_sim);
   } catch (const cdpr::InputError& e) {
     std::fprintf(stderr, "cdpr: %s\n", e.what());
     return kExitBadInput;

@@ -32,6 +32,13 @@ TensionDistributor::TensionDistributor(const model::RobotModel& model, TensionSe
   fallback_.lb = tension_min_;
   fallback_.ub = tension_max_;
   weighted_wrench_matrix_.resize(6, m);
+  // The results sized here too, so that the first solve() (a controller's first step) allocates
+  // nothing either; the solver only writes them.
+  for (qp::Result* result : {&exact_result_, &fallback_result_}) {
+    result->x = VectorX::Zero(m);
+    result->y_bounds = VectorX::Zero(m);
+  }
+  exact_result_.y_eq = VectorX::Zero(6);
 }
 
 TensionResult TensionDistributor::solve(const Matrix6X& W, const Vector6& f, VectorX& tensions) {

@@ -1,0 +1,59 @@
+// The loop body of `cdpr run` allocates nothing after start(): decode, the controller's step, the
+// safety checks, encode — for the MPC and PID+, on measurements of a plant following the paper.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "cdpr/io/scenario_file.hpp"
+#include "cdpr/runtime/controller_runner.hpp"
+#include "cdpr/sim/rigid_plant.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/paths.hpp"
+
+namespace cdpr::runtime {
+namespace {
+
+using ControlCycleAllocation = test::AllocationTest;
+
+TEST_F(ControlCycleAllocation, TheLoopBodyAllocatesNothing) {
+  const io::Scenario scenario = io::load_scenario(test::example_scenario());
+  const auto reference = scenario.make_reference();
+  for (const char* name : {"mpc", "pid_plus"}) {
+    SCOPED_TRACE(name);
+    auto controller = io::make_controller(scenario, name);
+    ControlCycle cycle(*controller, *reference, scenario.robot, scenario.simulation);
+    sim::RigidPlant plant(*scenario.robot);
+    const trajectory::TrajectorySample start = reference->sample(0.0);
+    plant.set_state({start.pose.head<3>(), start.rotation}, TwistVector::Zero());
+    Measurement measurement;
+    measurement.flags = kHasPose;
+    measurement.cable_count = 8;
+    std::array<std::byte, kMaxPacketSize> wire{};
+    Command command;
+    VectorX tau = VectorX::Zero(8);
+    measurement.pose = plant.pose().to_vector();
+    ASSERT_TRUE(cycle.start(measurement));
+    long total = 0;
+    for (int k = 0; k < 200; ++k) {
+      measurement.sequence = static_cast<std::uint32_t>(k);
+      measurement.time = 1e-3 * k;
+      measurement.pose = plant.pose().to_vector();
+      measurement.twist = plant.twist();
+      CycleOutcome outcome = CycleOutcome::command;
+      total += test::allocations_during([&] {
+        const std::size_t n = encode(measurement, wire);
+        Measurement received;
+        decode(std::span<const std::byte>(wire.data(), n), received);
+        outcome = cycle.step(received, command);
+        encode(command, wire);
+      });
+      ASSERT_EQ(outcome, CycleOutcome::command) << cycle.cause();
+      for (int i = 0; i < 8; ++i) tau(i) = command.tensions[i];
+      plant.advance(1e-3 * k, 1e-3, 10, tau, {});
+    }
+    EXPECT_EQ(total, 0);
+  }
+}
+
+}  // namespace
+}  // namespace cdpr::runtime
