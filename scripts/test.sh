@@ -32,6 +32,7 @@ check_install() {  # $1: build folder; the examples are built against its instal
   cmake --build "$1/examples" -j "$jobs" >/dev/null
   "$1/examples/01_inspect_pose" robots/hephaestus_standin.yaml >/dev/null
   "$1/examples/02_simulate_scenario" scenarios/paper_disturbance.yaml smc
+  "$1/examples/03_c_closed_loop" scenarios/paper_disturbance.yaml mpc  # C99 through libcdpr_c
   # The installed tool runs from the install alone (with shared layers: found through its RPATH).
   "$prefix/bin/cdpr" inspect robots/hephaestus_standin.yaml --pose 2 -1 4 0 0 0 >/dev/null
   rm -rf "$prefix"

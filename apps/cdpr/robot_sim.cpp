@@ -1,11 +1,12 @@
 // `cdpr robot-sim` (the scenario's plant in real time over UDP) — the runtime layer does the work.
+#include "cdpr/runtime/robot_sim.hpp"
+
 #include <cstdio>
 #include <filesystem>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
-#include "cdpr/runtime/robot_sim.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {

@@ -195,8 +195,8 @@ const char* cdpr_status_text(int status) {
   }
 }
 
-int cdpr_controller_create(const char* scenario_path, const char* controller,
-                           cdpr_controller** out, char* error, size_t error_size) {
+int cdpr_controller_create(const char* scenario_path, const char* controller, cdpr_controller** out,
+                           char* error, size_t error_size) {
   if (out != nullptr) *out = nullptr;
   return guarded(
       [&]() -> int {
@@ -215,8 +215,7 @@ int cdpr_controller_create(const char* scenario_path, const char* controller,
         // plant has winches (they then read zero at the start).
         const cdpr::trajectory::TrajectorySample start = handle->reference->sample(0.0);
         const bool winches = handle->scenario.plant && handle->scenario.plant->winches;
-        cdpr::control::PlatformState& first =
-            winches ? handle->state_with_encoders : handle->state;
+        cdpr::control::PlatformState& first = winches ? handle->state_with_encoders : handle->state;
         first.pose = {start.pose.head<3>(), start.rotation};
         first.pose_vector = first.pose.to_vector();
         first.twist.setZero();
@@ -249,7 +248,8 @@ int cdpr_controller_step(cdpr_controller* c, double t, const double state[12], d
         }
         s.pose = cdpr::model::PlatformPose::from_vector(s.pose_vector);
         const cdpr::Vector3 rpy_rate(state[9], state[10], state[11]);
-        s.twist << state[6], state[7], state[8], cdpr::angular_velocity_from_rpy_rates(rpy) * rpy_rate;
+        s.twist << state[6], state[7], state[8],
+            cdpr::angular_velocity_from_rpy_rates(rpy) * rpy_rate;
         return c->step(t, s, tensions);
       },
       c->error.text, sizeof(c->error.text));
@@ -303,8 +303,7 @@ const char* cdpr_controller_last_error(const cdpr_controller* c) {
 }
 void cdpr_controller_destroy(cdpr_controller* c) { delete c; }
 
-int cdpr_plant_create(const char* scenario_path, cdpr_plant** out, char* error,
-                      size_t error_size) {
+int cdpr_plant_create(const char* scenario_path, cdpr_plant** out, char* error, size_t error_size) {
   if (out != nullptr) *out = nullptr;
   return guarded(
       [&]() -> int {
@@ -341,8 +340,7 @@ int cdpr_plant_reset(cdpr_plant* p, cdpr_state* first) {
   return guarded(
       [&]() -> int {
         p->error.clear();
-        p->loop.plant->set_state({p->start.pose.head<3>(), p->start.rotation},
-                                 TwistVector::Zero());
+        p->loop.plant->set_state({p->start.pose.head<3>(), p->start.rotation}, TwistVector::Zero());
         p->loop.sensor->reset(0.0, *p->loop.plant, p->measured);
         p->delay->reset(p->measured);
         p->fresh = true;
@@ -437,9 +435,7 @@ int cdpr_robot_load(const char* robot_path, cdpr_robot** out, char* error, size_
       error, error_size);
 }
 
-int cdpr_robot_cable_count(const cdpr_robot* r) {
-  return r == nullptr ? 0 : r->model.num_cables();
-}
+int cdpr_robot_cable_count(const cdpr_robot* r) { return r == nullptr ? 0 : r->model.num_cables(); }
 
 int cdpr_robot_static_tensions(cdpr_robot* r, const double pose[6], double* tensions) {
   if (r == nullptr) return CDPR_ERROR_ARGUMENT;

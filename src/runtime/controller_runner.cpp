@@ -12,8 +12,7 @@
 
 namespace cdpr::runtime {
 
-ControlCycle::ControlCycle(control::Controller& controller,
-                           const trajectory::Trajectory& reference,
+ControlCycle::ControlCycle(control::Controller& controller, const trajectory::Trajectory& reference,
                            std::shared_ptr<const model::RobotModel> robot,
                            const sim::SimulationConfig& config)
     : controller_(controller),
@@ -88,8 +87,8 @@ CycleOutcome ControlCycle::step(const Measurement& measurement, Command& command
   const double e_trans = (ref.pose.head<3>() - s->pose.position_world).norm();
   const double e_rot = rotation_angle(ref.rotation * s->pose.rotation.transpose());
   if (!(e_trans <= config_.divergence_translation))
-    return fail("measurement out of bounds: translation error %g m beyond the bound %g m",
-                e_trans, config_.divergence_translation);
+    return fail("measurement out of bounds: translation error %g m beyond the bound %g m", e_trans,
+                config_.divergence_translation);
   if (!(e_rot <= config_.divergence_rotation))
     return fail("measurement out of bounds: rotation error %g rad beyond the bound %g rad", e_rot,
                 config_.divergence_rotation);
@@ -115,8 +114,8 @@ CycleOutcome ControlCycle::step(const Measurement& measurement, Command& command
   command.sequence = measurement.sequence;
   command.time = t;
   for (int i = 0; i < m_; ++i) command.tensions[i] = tensions_(i);
-  const bool end = (measurement.flags & kEndOfRun) != 0 ||
-                   t >= duration_ - 0.5 * config_.control_period;
+  const bool end =
+      (measurement.flags & kEndOfRun) != 0 || t >= duration_ - 0.5 * config_.control_period;
   return end ? CycleOutcome::completed : CycleOutcome::command;
 }
 

@@ -29,8 +29,8 @@ RobotSimReport run_robot_sim(const io::Scenario& scenario, UdpSocket& socket,
   sim::ExactSensor exact_sensor;
   sim::Loop loop;
   if (scenario.plant) {
-    as_built = std::make_unique<sim::RobotAsBuilt>(*scenario.plant, scenario.robot,
-                                                   config.control_period);
+    as_built =
+        std::make_unique<sim::RobotAsBuilt>(*scenario.plant, scenario.robot, config.control_period);
     loop = as_built->loop();
   } else {
     rigid = std::make_unique<sim::RigidPlant>(*scenario.robot);

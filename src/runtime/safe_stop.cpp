@@ -8,8 +8,8 @@
 
 namespace cdpr::runtime {
 
-SafeStop::SafeStop(std::shared_ptr<const model::RobotModel> robot,
-                   const SafeStopSettings& settings, const tension::TensionSettings& tension)
+SafeStop::SafeStop(std::shared_ptr<const model::RobotModel> robot, const SafeStopSettings& settings,
+                   const tension::TensionSettings& tension)
     : robot_(std::move(robot)),
       settings_(settings),
       distributor_(*robot_, tension),
@@ -20,9 +20,9 @@ void SafeStop::begin(double t, const model::PlatformPose& pose, const TwistVecto
   start_time_ = t;
   start_pose_ = pose;
   start_twist_ = twist;
-  ramp_duration_ = std::max({twist.head<3>().norm() / settings_.max_deceleration,
-                             twist.tail<3>().norm() / settings_.max_angular_deceleration,
-                             settings_.min_ramp});
+  ramp_duration_ =
+      std::max({twist.head<3>().norm() / settings_.max_deceleration,
+                twist.tail<3>().norm() / settings_.max_angular_deceleration, settings_.min_ramp});
   feasible_ = true;
   distribute(pose, TwistVector::Zero(), Vector6::Zero(), tensions);  // the static tensions
 }

@@ -19,7 +19,8 @@
 namespace cdpr::runtime {
 
 sockaddr_in parse_udp_address(const std::string& url, const std::string& field) {
-  const std::string expected = "udp://HOST:PORT with a numeric IPv4 HOST, e.g. udp://127.0.0.1:47000";
+  const std::string expected =
+      "udp://HOST:PORT with a numeric IPv4 HOST, e.g. udp://127.0.0.1:47000";
   const std::string scheme = "udp://";
   if (url.rfind(scheme, 0) != 0) throw InputError(field, url, expected);
   const std::string rest = url.substr(scheme.size());
@@ -91,7 +92,8 @@ bool UdpSocket::wait_readable_until(long long deadline_ns) {
     const long long left = deadline_ns - monotonic_ns();
     if (left <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
-    timespec timeout{static_cast<time_t>(left / 1000000000LL), static_cast<long>(left % 1000000000LL)};
+    timespec timeout{static_cast<time_t>(left / 1000000000LL),
+                     static_cast<long>(left % 1000000000LL)};
     const int r = ::ppoll(&p, 1, &timeout, nullptr);
     if (r > 0) return true;
     if (r == 0) return false;
@@ -128,8 +130,8 @@ RealtimeSetup request_realtime(int priority) {
     setup.memory_locked = true;
   } else {
     if (!setup.message.empty()) setup.message += "; ";
-    setup.message += std::string("mlockall not granted (") + std::strerror(errno) +
-                     "): memory may be paged";
+    setup.message +=
+        std::string("mlockall not granted (") + std::strerror(errno) + "): memory may be paged";
   }
   return setup;
 }
@@ -143,7 +145,7 @@ bool stop_requested() { return g_stop_signal.load() != 0; }
 int stop_signal() { return g_stop_signal.load(); }
 
 void install_stop_signals() {
-  struct sigaction action{};
+  struct sigaction action {};
   action.sa_handler = on_stop_signal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = 0;  // no SA_RESTART: a blocking wait returns EINTR and sees the request

@@ -3,6 +3,7 @@
 // ends in the documented safe stop. No timing is asserted (CI is a loaded 2-core machine): the
 // counters are only required to be reported. Both ends wait generously for each other at start.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -140,8 +141,7 @@ TEST(CliRealtime, KillingTheRobotTriggersTheSafeStop) {
   wait_exit(robot);
   ASSERT_EQ(wait_exit(runner), 4) << slurp(dir / "run.err");
   const std::string err = slurp(dir / "run.err");
-  EXPECT_NE(err.find("cdpr: safe stop: no measurement for 10 periods\n"), std::string::npos)
-      << err;
+  EXPECT_NE(err.find("cdpr: safe stop: no measurement for 10 periods\n"), std::string::npos) << err;
   const auto rt = nlohmann::json::parse(slurp(dir / "run" / "realtime.json"));
   EXPECT_EQ(rt["stop_reason"], "safe stop: no measurement for 10 periods");
   EXPECT_GT(rt["periods"].get<long long>(), 0);

@@ -34,9 +34,9 @@ TEST_F(CApiAllocation, ControllerStepsAndStaticTensionsAllocateNothing) {
   for (const char* name : {"pid_plus", "smc", "mpc"}) {
     SCOPED_TRACE(name);
     cdpr_controller* c = nullptr;
-    ASSERT_EQ(cdpr_controller_create(test::example_scenario().c_str(), name, &c, error,
-                                     sizeof error),
-              CDPR_OK);
+    ASSERT_EQ(
+        cdpr_controller_create(test::example_scenario().c_str(), name, &c, error, sizeof error),
+        CDPR_OK);
     std::vector<double> tensions(cdpr_controller_cable_count(c));
     cdpr_state s;
     ASSERT_EQ(cdpr_plant_reset(plant, &s), CDPR_OK);

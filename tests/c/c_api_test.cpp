@@ -1,7 +1,5 @@
 // The C API (include/cdpr/c/cdpr.h) against the C++ library it wraps: the same numbers, statuses
 // instead of exceptions, messages that name the problem.
-#include "cdpr/c/cdpr.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpr/c/cdpr.h"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/scenario_file.hpp"
@@ -35,9 +34,9 @@ TEST(CApi, CreateFailsWithAStatusAndAMessage) {
   EXPECT_EQ(c, nullptr);
   EXPECT_NE(std::string(error).find("/nonexistent/scenario.yaml"), std::string::npos) << error;
 
-  EXPECT_EQ(cdpr_controller_create(test::example_scenario().c_str(), "lqr", &c, error,
-                                   sizeof error),
-            CDPR_ERROR_INPUT);
+  EXPECT_EQ(
+      cdpr_controller_create(test::example_scenario().c_str(), "lqr", &c, error, sizeof error),
+      CDPR_ERROR_INPUT);
   EXPECT_NE(std::string(error).find("lqr"), std::string::npos) << error;
   EXPECT_NE(std::string(error).find("pid_plus"), std::string::npos) << error;
 
@@ -64,9 +63,9 @@ TEST(CApi, SizesAndPeriodAreTheScenarios) {
   const io::Scenario scenario = io::load_scenario(test::example_scenario());
   ControllerHandle h;
   char error[256];
-  ASSERT_EQ(cdpr_controller_create(test::example_scenario().c_str(), "smc", &h.c, error,
-                                   sizeof error),
-            CDPR_OK)
+  ASSERT_EQ(
+      cdpr_controller_create(test::example_scenario().c_str(), "smc", &h.c, error, sizeof error),
+      CDPR_OK)
       << error;
   EXPECT_EQ(cdpr_controller_cable_count(h.c), scenario.robot->num_cables());
   EXPECT_EQ(cdpr_controller_period(h.c), scenario.simulation.control_period);
@@ -124,9 +123,9 @@ TEST(CApi, StepEqualsTheLibraryControllerOnTheEulerRateState) {
 TEST(CApi, StepRefusesNonFiniteAndSingularStates) {
   ControllerHandle h;
   char error[256];
-  ASSERT_EQ(cdpr_controller_create(test::example_scenario().c_str(), "mpc", &h.c, error,
-                                    sizeof error),
-            CDPR_OK);
+  ASSERT_EQ(
+      cdpr_controller_create(test::example_scenario().c_str(), "mpc", &h.c, error, sizeof error),
+      CDPR_OK);
   double state[12] = {2.0, -1.0, 4.0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   double tensions[8];
   state[7] = std::nan("");
@@ -155,9 +154,8 @@ TEST(CApi, StaticTensionsBalanceGravityWithinTheLimits) {
   std::vector<double> tau(robot.num_cables());
   for (int k = 0; k < 20; ++k) {
     const double pose[6] = {2.0 + 0.2 * u(rng), -0.5 + 0.4 * u(rng), 4.2 + 0.2 * u(rng),
-                            0.02 * u(rng),     0.02 * u(rng),      0.02 * u(rng)};
-    ASSERT_EQ(cdpr_robot_static_tensions(r, pose, tau.data()), CDPR_OK)
-        << cdpr_robot_last_error(r);
+                            0.02 * u(rng),      0.02 * u(rng),       0.02 * u(rng)};
+    ASSERT_EQ(cdpr_robot_static_tensions(r, pose, tau.data()), CDPR_OK) << cdpr_robot_last_error(r);
     PoseVector x;
     for (int i = 0; i < 6; ++i) x(i) = pose[i];
     const model::PlatformPose p = model::PlatformPose::from_vector(x);

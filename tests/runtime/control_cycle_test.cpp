@@ -1,18 +1,18 @@
 // The loop body of `cdpr run` (runtime::ControlCycle): it answers a measurement with the
 // controller's own command, and turns each unsafe condition into its documented cause.
-#include "cdpr/runtime/controller_runner.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "cdpr/core/error.hpp"
 #include "cdpr/io/scenario_file.hpp"
+#include "cdpr/runtime/controller_runner.hpp"
 #include "support/paths.hpp"
 
 namespace cdpr::runtime {
 namespace {
 
-struct Setup {
+struct CycleSetup {
   io::Scenario scenario = io::load_scenario(test::example_scenario());
   std::shared_ptr<const trajectory::Trajectory> reference = scenario.make_reference();
   std::unique_ptr<control::Controller> controller = io::make_controller(scenario, "smc");
@@ -30,7 +30,7 @@ struct Setup {
 };
 
 TEST(ControlCycle, AnswersWithTheControllersCommandAndEchoesTheSequence) {
-  Setup s;
+  CycleSetup s;
   ASSERT_TRUE(s.cycle.start(s.at_reference(0.0, 7)));
   // The same controller, reset and stepped the same way outside the cycle.
   auto twin = io::make_controller(s.scenario, "smc");
@@ -52,7 +52,7 @@ TEST(ControlCycle, AnswersWithTheControllersCommandAndEchoesTheSequence) {
 }
 
 TEST(ControlCycle, TheLastSampleOrAnEndFlagCompletesTheRun) {
-  Setup s;
+  CycleSetup s;
   ASSERT_TRUE(s.cycle.start(s.at_reference(0.0, 0)));
   Command c;
   Measurement end = s.at_reference(1.0, 1);
@@ -62,7 +62,7 @@ TEST(ControlCycle, TheLastSampleOrAnEndFlagCompletesTheRun) {
 }
 
 TEST(ControlCycle, UnsafeMeasurementsStopWithTheirCause) {
-  Setup s;
+  CycleSetup s;
   ASSERT_TRUE(s.cycle.start(s.at_reference(0.0, 0)));
   Command c;
   Measurement far = s.at_reference(0.5, 1);

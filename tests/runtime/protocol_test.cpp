@@ -22,17 +22,17 @@ TEST(Protocol, CommandBytesAreTheDocumentedLittleEndianLayout) {
   c.flags = kSafeStop;
   c.cable_count = 2;
   c.sequence = 0x01020304u;
-  c.time = 1.0;  // 0x3FF0000000000000
+  c.time = 1.0;          // 0x3FF0000000000000
   c.tensions[0] = -2.0;  // 0xC000000000000000
   c.tensions[1] = 0.5;   // 0x3FE0000000000000
   std::array<std::byte, kMaxPacketSize> buffer{};
   ASSERT_EQ(encode(c, buffer), command_size(2));
   ASSERT_EQ(command_size(2), 40u);
-  const std::vector<std::byte> expected = bytes({
-      'C', 'D', 'P', 'C', 1, 0, 2, 0, 2, 0, 0, 0, 4, 3, 2, 1,  // header
-      0, 0, 0, 0, 0, 0, 0xF0, 0x3F,                            // time
-      0, 0, 0, 0, 0, 0, 0, 0xC0,                               // tensions[0]
-      0, 0, 0, 0, 0, 0, 0xE0, 0x3F});                          // tensions[1]
+  const std::vector<std::byte> expected =
+      bytes({'C', 'D', 'P', 'C', 1, 0, 2,    0,    2, 0, 0, 0, 4, 3, 2, 1,  // header
+             0,   0,   0,   0,   0, 0, 0xF0, 0x3F,                          // time
+             0,   0,   0,   0,   0, 0, 0,    0xC0,                          // tensions[0]
+             0,   0,   0,   0,   0, 0, 0xE0, 0x3F});                        // tensions[1]
   EXPECT_EQ(std::memcmp(buffer.data(), expected.data(), expected.size()), 0);
 }
 

@@ -23,10 +23,10 @@ extern "C" {
 
 /* Statuses (every int function). */
 #define CDPR_OK 0
-#define CDPR_ERROR_INPUT 1      /* a bad file, field or name (the message says which) */
-#define CDPR_ERROR_ARGUMENT 2   /* a null pointer, a non-finite number, a wrong size */
-#define CDPR_ERROR_NUMERICAL 3  /* the computation did not give a usable answer */
-#define CDPR_ERROR_INTERNAL 4   /* anything else (out of memory, a bug): the message says what */
+#define CDPR_ERROR_INPUT 1     /* a bad file, field or name (the message says which) */
+#define CDPR_ERROR_ARGUMENT 2  /* a null pointer, a non-finite number, a wrong size */
+#define CDPR_ERROR_NUMERICAL 3 /* the computation did not give a usable answer */
+#define CDPR_ERROR_INTERNAL 4  /* anything else (out of memory, a bug): the message says what */
 
 /* The library's version, e.g. "0.1.0" (static storage). */
 const char* cdpr_version(void);
@@ -55,8 +55,8 @@ typedef struct cdpr_controller cdpr_controller;
  * scenario's robot, reference trajectory and control period, and resets it at the reference's
  * start, at rest (as `cdpr simulate` starts). On failure *out is NULL and `error` (error_size
  * bytes, may be 0) holds the message. */
-int cdpr_controller_create(const char* scenario_path, const char* controller,
-                           cdpr_controller** out, char* error, size_t error_size);
+int cdpr_controller_create(const char* scenario_path, const char* controller, cdpr_controller** out,
+                           char* error, size_t error_size);
 
 /* The tensions (one per cable, N) to hold over [t, t + period), for the state at time t (s):
  * state[0..5] is the pose x, y, z, roll, pitch, yaw (m, rad) and state[6..11] its time derivative

@@ -55,9 +55,9 @@ class ControlCycle {
   const char* cause() const { return cause_; }
   const control::PlatformState& last_good_state() const { return last_good_; }
   double last_good_time() const { return last_good_time_; }
-  double duration() const { return duration_; }  //!< s, the run's length
+  double duration() const { return duration_; }                     //!< s, the run's length
   double control_period() const { return config_.control_period; }  //!< s
-  double max_translation_error() const { return max_error_; }  //!< of the measured pose, m
+  double max_translation_error() const { return max_error_; }       //!< of the measured pose, m
   int num_cables() const { return m_; }
 
   //! Fills `state` from a measurement's pose, twist and encoders; false (cause set) when it
@@ -95,8 +95,8 @@ struct RealtimeReport {
   double control_period = 0.0;
   double max_translation_error = 0.0;  //!< of the measured pose, m
   // The safe stop, when there was one.
-  double safe_stop_time = 0.0;      //!< the last good measurement's time stamp, s
-  double safe_stop_ramp = 0.0;      //!< T_s, s
+  double safe_stop_time = 0.0;  //!< the last good measurement's time stamp, s
+  double safe_stop_ramp = 0.0;  //!< T_s, s
   bool safe_stop_feasible = true;
   long long safe_stop_commands = 0;
 };

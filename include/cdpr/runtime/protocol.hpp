@@ -61,9 +61,9 @@ inline constexpr std::size_t kMaxPacketSize = 24 + 96 + 24 * kMaxCables;
 
 enum class DecodeStatus {
   ok,
-  not_ours,    //!< wrong magic or too short for a header: ignore it
-  bad_version, //!< a cdpr packet of another protocol version
-  bad_size,    //!< cable count beyond kMaxCables or a length that does not match it
+  not_ours,     //!< wrong magic or too short for a header: ignore it
+  bad_version,  //!< a cdpr packet of another protocol version
+  bad_size,     //!< cable count beyond kMaxCables or a length that does not match it
 };
 
 //! Encoders: write into `out` (at least the message's size), return the bytes written.

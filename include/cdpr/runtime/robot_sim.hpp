@@ -26,10 +26,10 @@ struct RobotSimSettings {
 };
 
 struct RobotSimReport {
-  io::RunOutput run;             //!< the true state, as `cdpr simulate` records it
-  long long missed_commands = 0; //!< periods with no command in time (the last one held)
-  long long late_commands = 0;   //!< commands that came after their period
-  bool controller_left = false;  //!< the controller said goodbye before the end
+  io::RunOutput run;              //!< the true state, as `cdpr simulate` records it
+  long long missed_commands = 0;  //!< periods with no command in time (the last one held)
+  long long late_commands = 0;    //!< commands that came after their period
+  bool controller_left = false;   //!< the controller said goodbye before the end
   RealtimeSetup realtime;
   std::string controller_address;
 };

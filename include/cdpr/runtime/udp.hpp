@@ -42,9 +42,9 @@ void sleep_until_ns(long long deadline_ns);
 
 //! What the process got of the real-time set-up.
 struct RealtimeSetup {
-  bool fifo = false;          //!< SCHED_FIFO granted
-  bool memory_locked = false; //!< mlockall granted
-  std::string message;        //!< what was refused and why (empty when both were granted)
+  bool fifo = false;           //!< SCHED_FIFO granted
+  bool memory_locked = false;  //!< mlockall granted
+  std::string message;         //!< what was refused and why (empty when both were granted)
 };
 //! Tries SCHED_FIFO at `priority` and mlockall(MCL_CURRENT | MCL_FUTURE); never fails.
 RealtimeSetup request_realtime(int priority = 80);
