@@ -92,6 +92,7 @@ struct cdpr_controller {
   cdpr::io::Scenario scenario;
   std::shared_ptr<const cdpr::trajectory::Trajectory> reference;
   std::unique_ptr<cdpr::control::Controller> controller;
+  std::string name;  //!< "pid_plus", "smc" or "mpc"
   int num_cables = 0;
   // Two preallocated states: with and without encoder data, so that either kind of caller is
   // served without resizing (allocating) in step.
@@ -204,7 +205,8 @@ int cdpr_controller_create(const char* scenario_path, const char* controller, cd
           throw cdpr::ArgumentError("cdpr_controller_create: null argument");
         auto handle = std::make_unique<cdpr_controller>();
         handle->scenario = cdpr::io::load_scenario(scenario_path);
-        handle->controller = cdpr::io::make_controller(handle->scenario, controller);
+        handle->name = controller;
+        handle->controller = cdpr::io::make_controller(handle->scenario, handle->name);
         handle->reference = handle->scenario.make_reference();
         const int m = handle->scenario.robot->num_cables();
         handle->num_cables = m;
@@ -283,6 +285,9 @@ int cdpr_controller_reset(cdpr_controller* c, double t0, const cdpr_state* state
         }
         const cdpr::control::PlatformState* s = c->from_c_state(*state);
         if (s == nullptr) return CDPR_ERROR_ARGUMENT;
+        // A new controller, reset once: exactly the state simulate() starts from (a second
+        // reset of the same object could keep solver warm starts from the first).
+        c->controller = cdpr::io::make_controller(c->scenario, c->name);
         c->controller->reset(t0, *s, *c->reference);
         return CDPR_OK;
       },

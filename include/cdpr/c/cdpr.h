@@ -68,9 +68,10 @@ int cdpr_controller_step(cdpr_controller* c, double t, const double state[12], d
 int cdpr_controller_step_state(cdpr_controller* c, double t, const cdpr_state* state,
                                double* tensions);
 
-/* Resets the controller at time t0 (s) with the first measured state (the integrators, the
- * observer, the MPC's warm start). cdpr_controller_create already reset it at the reference's
- * start at rest; call this when the robot starts from another measured state. */
+/* Starts the controller afresh at time t0 (s) from the first measured state (integrators,
+ * observer, the MPC's warm start: as a newly created one). cdpr_controller_create already did so
+ * at the reference's start at rest; call this when the robot starts from another measured state.
+ * May allocate. */
 int cdpr_controller_reset(cdpr_controller* c, double t0, const cdpr_state* state);
 
 int cdpr_controller_cable_count(const cdpr_controller* c); /* m; 0 for NULL */
