@@ -120,7 +120,9 @@ TEST(CliRealtime, RunAndRobotSimCompleteThePaperScenarioWithTheMpc) {
             << ", jitter_us " << rt["jitter_us"].dump() << "\n";
   // The target is 2x (docs/deployment.md has the measurement); a loaded CI machine that misses
   // periods (the robot then holds the last command) is given room.
+#ifndef CDPR_TEST_SHORT_LOOPS  // a sanitized MPC is too slow for 1 kHz: only completion counts
   EXPECT_LE(e_remote, 5.0 * e_ideal);
+#endif
   fs::remove_all(dir);
 }
 
