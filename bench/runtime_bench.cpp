@@ -50,8 +50,9 @@ void BM_WakeUpJitter1kHz(benchmark::State& state) {
   const long long period = 1000000;  // ns
   std::vector<double> late_us;
   late_us.reserve(static_cast<std::size_t>(state.max_iterations) + 1);
-  long long next = runtime::monotonic_ns() + period;
+  long long next = 0;
   for (auto _ : state) {
+    if (next == 0) next = runtime::monotonic_ns() + period;  // from the loop's first iteration
     runtime::sleep_until_ns(next);
     late_us.push_back(1e-3 * static_cast<double>(runtime::monotonic_ns() - next));
     next += period;

@@ -224,8 +224,12 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
   compute_us.reserve(capacity);
   jitter_us.reserve(capacity);
 
+  // The stop is built before the loop, so that stopping costs no allocation or set-up time.
+  SafeStop stop(robot_model, settings.safe_stop, tension);
+  VectorX tensions = VectorX::Zero(m);
   const char* cause = nullptr;
-  if (!cycle.start(inbox.newest)) cause = cycle.cause();
+  const bool started = cycle.start(inbox.newest);
+  if (!started) cause = cycle.cause();
   long long arrival = monotonic_ns();
   long long sync_offset = arrival - std::llround(inbox.newest.time * 1e9);
   bool completed = false;
@@ -289,12 +293,13 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
   if (completed) {
     report.stop_reason = "completed";
   } else {
-    // The safe stop: hold, then ramp to rest, paced by this process's own clock (the robot may
-    // be gone), using the measurements that still come.
     report.safe_stopped = true;
     report.stop_reason = std::string("safe stop: ") + cause;
-    SafeStop stop(robot_model, settings.safe_stop, tension);
-    VectorX tensions = VectorX::Zero(m);
+  }
+  // The safe stop: hold, then ramp to rest, paced by this process's own clock (the robot may be
+  // gone), using the measurements that still come. Before any command (the first measurement was
+  // unusable) there is nothing to stop: the robot still holds itself.
+  if (!completed && started) {
     double t = cycle.last_good_time();
     stop.begin(t, cycle.last_good_state().pose, cycle.last_good_state().twist, tensions);
     report.safe_stop_time = t;

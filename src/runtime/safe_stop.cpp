@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
 
 namespace cdpr::runtime {
@@ -57,7 +58,12 @@ void SafeStop::command(double t, const control::PlatformState* measured, VectorX
 
 void SafeStop::distribute(const model::PlatformPose& pose, const TwistVector& twist,
                           const Vector6& accel, VectorX& tensions) {
-  model::compute_cable_state(*robot_, pose, cables_);
+  try {
+    model::compute_cable_state(*robot_, pose, cables_);
+  } catch (const ArgumentError&) {
+    feasible_ = false;  // a cable of zero length at this pose: keep the previous command
+    return;
+  }
   model::compute_dynamics(*robot_, pose, twist, dynamics_);
   const Vector6 wrench =
       dynamics_.mass_matrix * accel + dynamics_.coriolis_wrench - dynamics_.gravity_wrench;
