@@ -35,10 +35,11 @@ int run_robot_sim(const RobotSimArgs& args) {
   const sim::Metrics& m = report.run.metrics;
   if (!args.quiet)
     std::fprintf(stderr,
-                 "robot-sim: %zu samples, %lld commands missed, %lld late; max e_trans %.3f mm, "
-                 "rms %.3f mm -> %s\n",
+                 "robot-sim: %zu samples, %lld commands missed, %lld late, %lld stalls; max "
+                 "e_trans %.3f mm, rms %.3f mm -> %s\n",
                  report.run.result.record.size(), report.missed_commands, report.late_commands,
-                 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error, args.out.c_str());
+                 report.stalls, 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
+                 args.out.c_str());
   if (report.run.result.status != sim::SimulationStatus::completed) {
     std::fprintf(stderr, "cdpr: %s: robot-sim stopped at t = %g s: %s (partial results in %s)\n",
                  args.scenario.c_str(), report.run.result.stop_time,

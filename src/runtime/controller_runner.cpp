@@ -231,14 +231,19 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
   const bool started = cycle.start(inbox.newest);
   if (!started) cause = cycle.cause();
   long long arrival = monotonic_ns();
-  long long sync_offset = arrival - std::llround(inbox.newest.time * 1e9);
+  // When this measurement should have arrived: one robot period (the time stamps' difference)
+  // after the previous arrival. Measured against the previous arrival, not a fixed origin, so a
+  // shift of the robot's schedule (it stalled and resumed) costs one late period, not all after it.
+  long long previous_arrival = arrival;
+  long long previous_stamp = std::llround(inbox.newest.time * 1e9);
   bool completed = false;
   while (cause == nullptr) {
     // The period: the measurement just received → the command, at once.
     const Measurement& measurement = inbox.newest;
     const long long stamp_ns = std::llround(measurement.time * 1e9);
-    sync_offset = std::min(sync_offset, arrival - stamp_ns);  // the fastest delivery seen
-    const long long expected = sync_offset + stamp_ns;
+    const long long expected = previous_arrival + (stamp_ns - previous_stamp);
+    previous_arrival = arrival;
+    previous_stamp = stamp_ns;
     const CycleOutcome outcome = cycle.step(measurement, command);
     if (outcome == CycleOutcome::safe_stop) {
       cause = cycle.cause();
@@ -251,7 +256,7 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
     if (sent > expected + period_ns) ++report.deadline_misses;
     if (compute_us.size() < compute_us.capacity()) {
       compute_us.push_back(1e-3 * static_cast<double>(sent - arrival));
-      jitter_us.push_back(1e-3 * static_cast<double>(arrival - expected));
+      jitter_us.push_back(1e-3 * static_cast<double>(std::llabs(arrival - expected)));
     }
     if (outcome == CycleOutcome::completed) {
       completed = true;

@@ -115,7 +115,7 @@ RobotSimReport run_robot_sim(const io::Scenario& scenario, UdpSocket& socket,
   PoseVector true_pose;
   tick.true_pose = &true_pose;
 
-  const long long start_ns = monotonic_ns();
+  long long start_ns = monotonic_ns();
   for (long long k = 0; k <= last_sample; ++k) {
     const double t = static_cast<double>(k) * period;
     if (k > 0) loop.sensor->measure(t, plant, measured);
@@ -209,7 +209,14 @@ RobotSimReport run_robot_sim(const io::Scenario& scenario, UdpSocket& socket,
       result.message = "the plant state is not finite after t = " + format_number(t) + " s";
       break;
     }
-    sleep_until_ns(period_end);
+    // Behind its own schedule by more than two periods (this process was not scheduled): the
+    // simulated robot pauses with it rather than racing through held commands to catch up.
+    const long long behind = monotonic_ns() - period_end;
+    if (behind > 2 * period_ns) {
+      start_ns += behind;
+      ++report.stalls;
+    }
+    sleep_until_ns(start_ns + (k + 1) * period_ns);
   }
   record.resize(recorder.recorded());
   report.run.metrics = sim::compute_metrics(record, period);

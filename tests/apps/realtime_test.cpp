@@ -2,13 +2,14 @@
 // the MPC completes and tracks like `cdpr simulate`; killing the robot or interrupting the runner
 // ends in the documented safe stop. No timing is asserted (CI is a loaded 2-core machine): the
 // counters are only required to be reported. Both ends wait generously for each other at start.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -91,9 +92,12 @@ TEST(CliRealtime, RunAndRobotSimCompleteThePaperScenarioWithTheMpc) {
   const pid_t robot = spawn_cli(
       {"robot-sim", scenario, "--listen", url, "--out", (dir / "robot").string()}, dir, "robot");
   ASSERT_GT(robot, 0);
-  const pid_t runner = spawn_cli({"run", scenario, "--controller", "mpc", "--robot", url, "--out",
-                                  (dir / "run").string(), "--startup-timeout", "120"},
-                                 dir, "run");
+  // k = 2000 periods (2 s): this machine can stall a process for ~100 ms under load, which must
+  // not end the run here (the kill test below checks the safe stop with k = 10).
+  const pid_t runner = spawn_cli(
+      {"run", scenario, "--controller", "mpc", "--robot", url, "--out", (dir / "run").string(),
+       "--startup-timeout", "120", "--max-missed-periods", "2000"},
+      dir, "run");
   ASSERT_GT(runner, 0);
   const int run_exit = wait_exit(runner);
   const int robot_exit = wait_exit(robot);
@@ -118,10 +122,11 @@ TEST(CliRealtime, RunAndRobotSimCompleteThePaperScenarioWithTheMpc) {
             << ", deadline misses " << rt["deadline_misses"] << ", lost " << rt["lost_packets"]
             << ", late " << rt["late_packets"] << ", compute_us " << rt["compute_us"].dump()
             << ", jitter_us " << rt["jitter_us"].dump() << "\n";
-  // The target is 2x (docs/deployment.md has the measurement); a loaded CI machine that misses
-  // periods (the robot then holds the last command) is given room.
+  // The target is 2x (docs/deployment.md has the measurement: 1.0-1.4x). A loaded CI machine
+  // that stalls the runner holds the robot on its last command for a while (a 100 ms hold on the
+  // paper's path costs about a millimetre), so the bound is tolerant: 5x, or 2 mm.
 #ifndef CDPR_TEST_SHORT_LOOPS  // a sanitized MPC is too slow for 1 kHz: only completion counts
-  EXPECT_LE(e_remote, 5.0 * e_ideal);
+  EXPECT_LE(e_remote, std::max(5.0 * e_ideal, 2e-3));
 #endif
   fs::remove_all(dir);
 }
@@ -159,7 +164,7 @@ TEST(CliRealtime, SigintStopsTheRunnerSafely) {
   const pid_t robot = spawn_cli(
       {"robot-sim", scenario, "--listen", url, "--out", (dir / "robot").string()}, dir, "robot");
   const pid_t runner = spawn_cli({"run", scenario, "--controller", "pid_plus", "--robot", url,
-                                  "--out", (dir / "run").string()},
+                                  "--out", (dir / "run").string(), "--max-missed-periods", "2000"},
                                  dir, "run");
   ASSERT_GT(robot, 0);
   ASSERT_GT(runner, 0);

@@ -10,7 +10,9 @@
 //! integrates [t_k, t_k + T) with that command held — or, when none came in time, with the last
 //! one (a drive holds its set-point; counted as missed). Before the first command it holds the
 //! static tensions of the start pose. After the last sample it sends one measurement flagged
-//! end-of-run. The record is of the true state, like simulate's.
+//! end-of-run. The record is of the true state, like simulate's. When the process itself falls
+//! more than two periods behind its schedule (it was not scheduled), the simulated robot pauses
+//! with it: the schedule shifts, instead of a burst of periods on held commands to catch up.
 #include <string>
 
 #include "cdpr/io/scenario_file.hpp"
@@ -29,6 +31,7 @@ struct RobotSimReport {
   io::RunOutput run;              //!< the true state, as `cdpr simulate` records it
   long long missed_commands = 0;  //!< periods with no command in time (the last one held)
   long long late_commands = 0;    //!< commands that came after their period
+  long long stalls = 0;           //!< times it fell > 2 periods behind and paused (see above)
   bool controller_left = false;   //!< the controller said goodbye before the end
   RealtimeSetup realtime;
   std::string controller_address;
