@@ -68,9 +68,9 @@ bool wait_for_text(const fs::path& file, const std::string& text) {
   return false;
 }
 
-//! A loopback port for this test program (one per test, from the pid to avoid parallel runs).
+//! A loopback port of this test process: four per pid (offset 0..3), so parallel tests differ.
 std::string robot_url(int offset) {
-  return "udp://127.0.0.1:" + std::to_string(20000 + (::getpid() % 20000) * 2 + offset);
+  return "udp://127.0.0.1:" + std::to_string(20000 + (::getpid() % 10000) * 4 + offset);
 }
 
 fs::path temp_dir(const std::string& name) {
@@ -178,6 +178,29 @@ TEST(CliRealtime, SigintStopsTheRunnerSafely) {
   EXPECT_EQ(rt["stop_reason"], "safe stop: signal SIGINT");
   const auto remote = nlohmann::json::parse(slurp(dir / "robot" / "metrics.json"));
   EXPECT_FALSE(remote["complete"].get<bool>());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliRealtime, BadAddressesAndASilentRobotAreErrorsNotSafeStops) {
+  const fs::path dir = temp_dir("errors");
+  const std::string scenario = cdpr::test::example_scenario();
+  // A bad address: exit 2 with one line naming the option.
+  pid_t p = spawn_cli({"run", scenario, "--controller", "mpc", "--robot", "http://127.0.0.1:1",
+                       "--out", (dir / "run").string()},
+                      dir, "bad");
+  EXPECT_EQ(wait_exit(p), 2);
+  EXPECT_NE(slurp(dir / "bad.err").find("--robot: got http://127.0.0.1:1"), std::string::npos);
+  // Nobody answers the start requests: exit 1 after the timeout, no realtime.json.
+  p = spawn_cli({"run", scenario, "--controller", "mpc", "--robot", robot_url(3), "--out",
+                 (dir / "run").string(), "--startup-timeout", "0.3"},
+                dir, "silent");
+  EXPECT_EQ(wait_exit(p), 1);
+  EXPECT_NE(slurp(dir / "silent.err").find("no measurement within 0.3 s"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "run" / "realtime.json"));
   fs::remove_all(dir);
 }
 
