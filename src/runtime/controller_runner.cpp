@@ -191,6 +191,17 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
   command.cable_count = m;
   Inbox inbox;
 
+  // Every buffer of the loop, sized here.
+  const std::size_t capacity =
+      static_cast<std::size_t>(std::llround(cycle.duration() / cycle.control_period())) + 1000;
+  std::vector<double> compute_us, jitter_us;
+  compute_us.reserve(capacity);
+  jitter_us.reserve(capacity);
+
+  // The stop is built before the loop, so that stopping costs no allocation or set-up time.
+  SafeStop stop(robot_model, settings.safe_stop, tension);
+  VectorX tensions = VectorX::Zero(m);
+
   // The handshake: start requests until the robot's first measurement.
   {
     Command hello;
@@ -217,16 +228,6 @@ RealtimeReport run_controller(ControlCycle& cycle, UdpSocket& socket, const sock
     }
   }
 
-  // Every buffer of the loop, sized here.
-  const std::size_t capacity =
-      static_cast<std::size_t>(std::llround(cycle.duration() / cycle.control_period())) + 1000;
-  std::vector<double> compute_us, jitter_us;
-  compute_us.reserve(capacity);
-  jitter_us.reserve(capacity);
-
-  // The stop is built before the loop, so that stopping costs no allocation or set-up time.
-  SafeStop stop(robot_model, settings.safe_stop, tension);
-  VectorX tensions = VectorX::Zero(m);
   const char* cause = nullptr;
   const bool started = cycle.start(inbox.newest);
   if (!started) cause = cycle.cause();
