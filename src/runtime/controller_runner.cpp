@@ -27,6 +27,13 @@ ControlCycle::ControlCycle(control::Controller& controller, const trajectory::Tr
   last_good_ = state_;
 }
 
+void ControlCycle::keep_good(const control::PlatformState& state) {
+  // Only what the safe stop uses, so that encoder vectors of another size cause no allocation.
+  last_good_.pose = state.pose;
+  last_good_.pose_vector = state.pose_vector;
+  last_good_.twist = state.twist;
+}
+
 CycleOutcome ControlCycle::fail(const char* format, double a, double b) {
   std::snprintf(cause_buffer_, sizeof cause_buffer_, format, a, b);
   cause_ = cause_buffer_;
@@ -71,7 +78,7 @@ bool ControlCycle::start(const Measurement& first) {
   control::PlatformState* s = nullptr;
   if (!to_state(first, s)) return false;
   controller_.reset(first.time, *s, reference_);
-  last_good_ = *s;
+  keep_good(*s);
   last_good_time_ = first.time;
   return true;
 }
@@ -107,7 +114,7 @@ CycleOutcome ControlCycle::step(const Measurement& measurement, Command& command
     if (!(tensions_(i) >= lo(i) - tolerance && tensions_(i) <= hi(i) + tolerance))
       return fail("tension command beyond limits at t = %g s (cable %g)", t, i + 1);
   }
-  last_good_ = *s;
+  keep_good(*s);
   last_good_time_ = t;
   command.flags = 0;
   command.cable_count = m_;

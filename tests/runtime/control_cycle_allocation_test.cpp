@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <string>
+#include <utility>
 
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/runtime/controller_runner.hpp"
@@ -18,15 +20,17 @@ using ControlCycleAllocation = test::AllocationTest;
 TEST_F(ControlCycleAllocation, TheLoopBodyAllocatesNothing) {
   const io::Scenario scenario = io::load_scenario(test::example_scenario());
   const auto reference = scenario.make_reference();
-  for (const char* name : {"mpc", "pid_plus"}) {
-    SCOPED_TRACE(name);
+  const std::pair<const char*, bool> cases[] = {
+      {"mpc", false}, {"pid_plus", false}, {"pid_plus", true}};  // with winch encoders
+  for (const auto& [name, encoders] : cases) {
+    SCOPED_TRACE(std::string(name) + (encoders ? " with encoders" : ""));
     auto controller = io::make_controller(scenario, name);
     ControlCycle cycle(*controller, *reference, scenario.robot, scenario.simulation);
     sim::RigidPlant plant(*scenario.robot);
     const trajectory::TrajectorySample start = reference->sample(0.0);
     plant.set_state({start.pose.head<3>(), start.rotation}, TwistVector::Zero());
     Measurement measurement;
-    measurement.flags = kHasPose;
+    measurement.flags = encoders ? kHasPose | kHasEncoders : kHasPose;
     measurement.cable_count = 8;
     std::array<std::byte, kMaxPacketSize> wire{};
     Command command;

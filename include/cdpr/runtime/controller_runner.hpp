@@ -66,6 +66,7 @@ class ControlCycle {
 
  private:
   CycleOutcome fail(const char* format, double a = 0.0, double b = 0.0);
+  void keep_good(const control::PlatformState& state);
 
   control::Controller& controller_;
   const trajectory::Trajectory& reference_;
