@@ -1,0 +1,90 @@
+#include "cdpr/tension/sagging_statics.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "cdpr/core/error.hpp"
+#include "cdpr/model/cable_ends.hpp"
+
+namespace cdpr::tension {
+namespace {
+
+// The directions have settled when no unit tangent moves by more than this between passes.
+constexpr double kDirectionTolerance = 1e-13;
+constexpr int kMaxPasses = 100;
+
+}  // namespace
+
+SaggingStatics sagging_static_tensions(const model::RobotModel& robot,
+                                       const model::PlatformPose& pose, const SaggingCables& cables,
+                                       const Vector6& wrench, TensionDistributor& distributor) {
+  const Eigen::Index m = robot.num_cables();
+  if (cables.mass_per_length.size() != m || cables.stiffness.size() != m)
+    throw ArgumentError("sagging_static_tensions: mass_per_length and stiffness need " +
+                        std::to_string(m) + " values");
+  if (!cables.mass_per_length.allFinite() || (cables.mass_per_length.array() < 0.0).any() ||
+      !(cables.stiffness.array() > 0.0).all())
+    throw ArgumentError(
+        "sagging_static_tensions: mass_per_length must be finite and >= 0 (kg/m), stiffness > 0 "
+        "(N)");
+  const model::CableState state = model::cable_state(robot, pose);
+  SaggingStatics out;
+  out.wrench_matrix = state.wrench_matrix;
+  out.attachment_tensions = VectorX::Zero(m);
+  out.anchor_tensions = VectorX::Zero(m);
+  out.unstrained_lengths = VectorX::Zero(m);
+  out.sags = VectorX::Zero(m);
+  out.forces.assign(static_cast<std::size_t>(m), {});
+  Matrix3X directions = state.unit_vectors;
+  std::vector<model::CatenarySolution> solutions(static_cast<std::size_t>(m));
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    out.iterations = pass + 1;
+    out.distribution = distributor.solve(out.wrench_matrix, wrench, out.attachment_tensions);
+    bool lengths_found = true;
+    double moved = 0.0;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const model::CatenaryCable cable{cables.mass_per_length[i] * robot.gravity(),
+                                       cables.stiffness[i]};
+      const Vector3 fixed = model::cable_fixed_end(pose, state, i);
+      const Vector3 attachment = model::cable_attachment_end(pose, state, i);
+      const double tau = out.attachment_tensions[i];
+      model::CatenarySolution& sol = solutions[static_cast<std::size_t>(i)];
+      if (!(tau > 0.0)) {
+        // A cable the distribution leaves unloaded: as long as its chord, sagging freely.
+        out.unstrained_lengths[i] = state.lengths[i];
+        sol = model::solve_catenary(fixed, attachment, state.lengths[i], cable);
+        if (cable.weight_per_length > 0.0) lengths_found = false;
+        continue;
+      }
+      double length = 0.0;
+      lengths_found =
+          model::unstrained_length_for_tension(fixed, attachment, tau, cable, length, sol) &&
+          lengths_found;
+      out.unstrained_lengths[i] = length;
+      if (sol.tension_attachment > 0.0) {
+        const Vector3 d = model::attachment_direction(sol);
+        moved = std::max(moved, (d - directions.col(i)).norm());
+        directions.col(i) = d;
+      }
+    }
+    for (Eigen::Index i = 0; i < m; ++i) {
+      out.wrench_matrix.col(i).head<3>() = directions.col(i);
+      out.wrench_matrix.col(i).tail<3>() = state.attachments_world.col(i).cross(directions.col(i));
+    }
+    out.converged = lengths_found && moved <= kDirectionTolerance;
+    if (moved <= kDirectionTolerance) break;
+  }
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const model::CatenarySolution& sol = solutions[static_cast<std::size_t>(i)];
+    const model::CatenaryCable cable{cables.mass_per_length[i] * robot.gravity(),
+                                     cables.stiffness[i]};
+    out.anchor_tensions[i] = sol.tension_anchor;
+    out.forces[static_cast<std::size_t>(i)] = sol.forces;
+    out.sags[i] = model::catenary_sag(model::cable_fixed_end(pose, state, i),
+                                      model::cable_attachment_end(pose, state, i),
+                                      out.unstrained_lengths[i], cable, sol.forces);
+  }
+  return out;
+}
+
+}  // namespace cdpr::tension
