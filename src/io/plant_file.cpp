@@ -61,24 +61,34 @@ sim::RobotPerturbation read_perturb(const YAML::Node& node, const std::string& f
   return p;
 }
 
+// A number or one per cable, each >= the bound (strictly when `strict`).
+VectorX read_per_cable(const YAML::Node& s, const std::string& field, const std::string& file,
+                       int cables, bool strict, const std::string& expected,
+                       const std::string& unit) {
+  if (s.IsScalar())
+    return VectorX::Constant(cables, read_number_at_least(s, field, file, 0.0, strict, unit));
+  if (!s.IsSequence() || static_cast<int>(s.size()) != cables) fail(s, field, expected, file);
+  VectorX v(cables);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] =
+        read_number_at_least(s[i], index_path(field, i), file, 0.0, strict, unit);
+  return v;
+}
+
 sim::CableSettings read_cables(const YAML::Node& node, const std::string& file, int cables) {
   const std::string path = "plant.cables";
-  check_keys(node, {"stiffness", "damping"}, path, file);
+  check_keys(node, {"stiffness", "damping", "mass_per_length"}, path, file);
   sim::CableSettings c;
+  const std::string count = std::to_string(cables);
   const std::string expected =
-      "a number > 0 or a list of " + std::to_string(cables) + " numbers > 0 (EA, N; one per cable)";
+      "a number > 0 or a list of " + count + " numbers > 0 (EA, N; one per cable)";
   const YAML::Node s = require(node, "stiffness", path, file, expected);
-  const std::string field = child_path(path, "stiffness");
-  if (s.IsScalar()) {
-    c.stiffness = VectorX::Constant(cables, read_number_at_least(s, field, file, 0.0, true, "N"));
-  } else {
-    if (!s.IsSequence() || static_cast<int>(s.size()) != cables) fail(s, field, expected, file);
-    c.stiffness.resize(cables);
-    for (std::size_t i = 0; i < s.size(); ++i)
-      c.stiffness[static_cast<Eigen::Index>(i)] =
-          read_number_at_least(s[i], index_path(field, i), file, 0.0, true, "N");
-  }
+  c.stiffness = read_per_cable(s, child_path(path, "stiffness"), file, cables, true, expected, "N");
   c.damping = optional_number(node, "damping", path, file, 0.0, false, "N*s");
+  if (const YAML::Node w = optional(node, "mass_per_length"); w.IsDefined())
+    c.mass_per_length = read_per_cable(
+        w, child_path(path, "mass_per_length"), file, cables, false,
+        "a number >= 0 or a list of " + count + " numbers >= 0 (kg/m; one per cable)", "kg/m");
   return c;
 }
 

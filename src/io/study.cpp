@@ -84,8 +84,11 @@ nlohmann::ordered_json plant_json(const Scenario& s) {
                     {"com_shift", to_list(p.perturb->com_shift)},
                     {"inertia_scale", p.perturb->inertia_scale},
                     {"anchor_noise", p.perturb->anchor_noise}};
-  if (p.cables)
+  if (p.cables) {
     j["cables"] = {{"stiffness", to_list(p.cables->stiffness)}, {"damping", p.cables->damping}};
+    if (p.cables->mass_per_length.size() > 0)
+      j["cables"]["mass_per_length"] = to_list(p.cables->mass_per_length);
+  }
   if (p.winches)
     j["winches"] = {{"drum_radius", p.winches->drum_radius},
                     {"inertia", p.winches->inertia},
@@ -109,7 +112,11 @@ nlohmann::ordered_json plant_assumptions(const Scenario& s) {
         "Plant: eq. (1) on elastic unilateral cables (EA/l0 springs) wound by winches "
         "driven in torque (u = r*tau_cmd, saturated); RK4 with sub-steps from the "
         "fastest cable mode.");
-  else
+  if (p.cables && (p.cables->mass_per_length.array() > 0.0).any())
+    a.push_back(
+        "Plant: sagging cables, each a quasi-static elastic catenary (Irvine) from its unstrained "
+        "length; the cables' own dynamics (transverse waves, inertia) are neglected.");
+  if (!p.cables)
     a.push_back("Plant: eq. (1) with massless inextensible cables, RK4 with " +
                 std::to_string(s.simulation.substeps) + " sub-steps per control period.");
   a.push_back(p.robot || p.perturb

@@ -278,7 +278,8 @@ bool unstrained_length_for_tension(const Vector3& anchor, const Vector3& attachm
       best_tension = t1;
       best_length = l0;
     }
-    if (std::abs(t1 - tau) <= 1e-12 * tau && solution.status == CatenaryStatus::converged) {
+    // 1e-10: dT/dL0 ≈ EA/L0, so a rounding step of L0 moves T by ~1e-12·EA.
+    if (std::abs(t1 - tau) <= 1e-10 * tau && solution.status == CatenaryStatus::converged) {
       unstrained_length = l0;
       return true;
     }
@@ -301,7 +302,13 @@ bool unstrained_length_for_tension(const Vector3& anchor, const Vector3& attachm
     double next = slope < 0.0 ? l0 - (t1 - tau) / slope : 0.5 * (shorter + longer);
     if (!(next > shorter && next < longer))
       next = std::isfinite(longer) ? 0.5 * (shorter + longer) : 2.0 * l0;
-    if (std::isfinite(longer) && longer - shorter <= 1e-15 * longer) break;
+    if (std::isfinite(longer) && longer - shorter <= 1e-15 * longer) {
+      if (std::abs(t1 - tau) <= 1e-8 * tau && solution.status == CatenaryStatus::converged) {
+        unstrained_length = l0;
+        return true;
+      }
+      break;
+    }
     l0 = next;
   }
   unstrained_length = best_length;

@@ -1,13 +1,16 @@
 #include "cdpr/sim/elastic_plant.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
+#include "cdpr/model/cable_ends.hpp"
 #include "cdpr/sim/dexp.hpp"
+#include "cdpr/tension/sagging_statics.hpp"
 
 namespace cdpr::sim {
 
@@ -19,6 +22,11 @@ void check_settings(const model::RobotModel& model, const CableSettings& c,
       !(c.stiffness.array() > 0.0).all())
     throw ArgumentError("ElasticPlant: stiffness needs " + std::to_string(model.num_cables()) +
                         " finite values > 0 (EA, N)");
+  if (c.mass_per_length.size() != 0 &&
+      (c.mass_per_length.size() != model.num_cables() || !c.mass_per_length.allFinite() ||
+       (c.mass_per_length.array() < 0.0).any()))
+    throw ArgumentError("ElasticPlant: mass_per_length needs " +
+                        std::to_string(model.num_cables()) + " finite values >= 0 (kg/m)");
   if (!(c.damping >= 0.0) || !std::isfinite(c.damping))
     throw ArgumentError("ElasticPlant: damping must be finite and >= 0 (N*s)");
   const bool positive = w.drum_radius > 0.0 && w.inertia > 0.0 && w.max_torque > 0.0 &&
@@ -52,6 +60,16 @@ ElasticPlant::ElasticPlant(const model::RobotModel& model, CableSettings cables,
     k_rate_[s] = VectorX::Zero(m);
   }
   zero_torques_ = VectorX::Zero(m);
+  sags_ = VectorX::Zero(m);
+  anchor_tensions_ = VectorX::Zero(m);
+  anchor_work_ = VectorX::Zero(m);
+  const VectorX& mass = cables_settings_.mass_per_length;
+  sagging_ = mass.size() == m && (mass.array() > 0.0).any();
+  if (sagging_) {
+    for (Eigen::Index i = 0; i < m; ++i)
+      catenary_cables_.push_back({mass[i] * model_.gravity(), cables_settings_.stiffness[i]});
+    catenary_forces_.assign(static_cast<std::size_t>(m), {});
+  }
   // ρ: the largest distance of an attachment point from the CoM; I_min: the smallest principal
   // inertia about the CoM. 1/m + ρ²/I_min bounds the platform's compliance seen by one cable.
   double rho = 0.0;
@@ -66,6 +84,20 @@ ElasticPlant::ElasticPlant(const model::RobotModel& model, CableSettings cables,
 void ElasticPlant::set_state(const model::PlatformPose& pose, const TwistVector& twist) {
   model::compute_cable_state(model_, pose, cables_);
   model::compute_mass_and_gravity(model_, pose, dynamics_);
+  if (sagging_) {
+    // The catenaries' own statics: lengths whose end forces, along their tangents, hold the weight.
+    const tension::SaggingStatics statics = tension::sagging_static_tensions(
+        model_, pose, {cables_settings_.mass_per_length, cables_settings_.stiffness},
+        -dynamics_.gravity_wrench, distributor_);
+    pose_ = pose;
+    twist_ = twist;
+    free_length_at_zero_ = statics.unstrained_lengths;
+    catenary_forces_ = statics.forces;
+    angle_.setZero();
+    rate_.setZero();
+    refresh_outputs();
+    return;
+  }
   VectorX holding(model_.num_cables());
   distributor_.solve(cables_.wrench_matrix, -dynamics_.gravity_wrench, holding);
   set_state_with_tensions(pose, twist, holding);
@@ -79,6 +111,25 @@ void ElasticPlant::set_state_with_tensions(const model::PlatformPose& pose,
   pose_ = pose;
   twist_ = twist;
   model::compute_cable_state(model_, pose, cables_);
+  if (sagging_) {
+    // The length whose catenary pulls the attachment with the given tension; a zero tension
+    // leaves the cable as long as its chord.
+    for (Eigen::Index i = 0; i < tensions.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      model::CatenarySolution sol;
+      double l0 = cables_.lengths[i];
+      if (tensions[i] > 0.0)
+        model::unstrained_length_for_tension(model::cable_fixed_end(pose, cables_, i),
+                                             model::cable_attachment_end(pose, cables_, i),
+                                             tensions[i], catenary_cables_[k], l0, sol);
+      free_length_at_zero_[i] = l0;
+      catenary_forces_[k] = {};
+    }
+    angle_.setZero();
+    rate_.setZero();
+    refresh_outputs();
+    return;
+  }
   // T = EA·(l − l0)/l0  ⇔  l0 = l / (1 + T/EA).
   free_length_at_zero_ = cables_.lengths.cwiseQuotient(
       VectorX::Ones(tensions.size()) + tensions.cwiseQuotient(cables_settings_.stiffness));
@@ -99,6 +150,17 @@ void ElasticPlant::derivative(const model::PlatformPose& pose, const TwistVector
   model::compute_dynamics(model_, pose, twist, dynamics_);
   model::cable_length_rates(cables_, twist, length_rates_);
   const double r = winch_.drum_radius;
+  if (sagging_) {
+    acceleration = model::forward_dynamics(
+        dynamics_, sagging_cable_wrench(pose, angle, rate) + external_wrench);
+    for (Eigen::Index i = 0; i < angle.size(); ++i) {
+      const double friction =
+          winch_.viscous_friction * rate[i] +
+          winch_.coulomb_friction * std::tanh(rate[i] / winch_.coulomb_velocity);
+      angular_acceleration[i] = (torques[i] - r * drum_force_[i] - friction) / winch_.inertia;
+    }
+    return;
+  }
   for (Eigen::Index i = 0; i < angle.size(); ++i) {
     const double ea = cables_settings_.stiffness[i];
     const double l0 = free_length_at_zero_[i] - r * angle[i];
@@ -122,6 +184,44 @@ void ElasticPlant::derivative(const model::PlatformPose& pose, const TwistVector
                             winch_.coulomb_friction * std::tanh(rate[i] / winch_.coulomb_velocity);
     angular_acceleration[i] = (torques[i] - r * drum_force_[i] - friction) / winch_.inertia;
   }
+}
+
+Vector6 ElasticPlant::sagging_cable_wrench(const model::PlatformPose& pose, const VectorX& angle,
+                                           const VectorX& rate) {
+  const double r = winch_.drum_radius;
+  Vector6 wrench = Vector6::Zero();
+  for (Eigen::Index i = 0; i < angle.size(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const double ea = cables_settings_.stiffness[i];
+    const double l0 = free_length_at_zero_[i] - r * angle[i];
+    const Vector3 fixed = model::cable_fixed_end(pose, cables_, i);
+    const Vector3 attachment = model::cable_attachment_end(pose, cables_, i);
+    double tension = 0.0, drum = 0.0, anchor = 0.0;
+    Vector3 direction = cables_.unit_vectors.col(i);
+    if (!fixed.allFinite() || !attachment.allFinite() || !std::isfinite(l0)) {
+      tension = drum = anchor = std::numeric_limits<double>::quiet_NaN();  // the guard stops it
+    } else if (l0 > 0.0) {
+      const model::CatenarySolution sol = model::solve_catenary(
+          fixed, attachment, l0, catenary_cables_[k], catenary_forces_[k], kCatenaryIterations);
+      if (sol.status == model::CatenaryStatus::not_converged) ++catenary_failures_;
+      if (std::isfinite(sol.forces.horizontal) && std::isfinite(sol.forces.vertical_anchor))
+        catenary_forces_[k] = sol.forces;
+      const double damping = cables_.lengths[i] > l0
+                                 ? cables_settings_.damping / l0 * (length_rates_[i] + r * rate[i])
+                                 : 0.0;
+      anchor = sol.tension_anchor;
+      tension = std::max(0.0, sol.tension_attachment + damping);
+      drum = std::max(0.0, anchor * (1.0 + anchor / (2.0 * ea)) + damping);
+      if (sol.tension_attachment > 0.0) direction = model::attachment_direction(sol);
+    }
+    tensions_work_[i] = tension;
+    drum_force_[i] = drum;
+    anchor_work_[i] = anchor;
+    const Vector3 force = tension * direction;
+    wrench.head<3>() += force;
+    wrench.tail<3>() += cables_.attachments_world.col(i).cross(force);
+  }
+  return wrench;
 }
 
 void ElasticPlant::step(double h, const VectorX& torques, const Vector6& external_wrench) {
@@ -194,6 +294,19 @@ void ElasticPlant::refresh_outputs() {
   derivative(pose_, twist_, angle_, rate_, zero_torques_, Vector6::Zero(), acceleration,
              stage_rate_);
   tensions_ = tensions_work_;
+  if (sagging_) {
+    anchor_tensions_ = anchor_work_;
+    for (Eigen::Index i = 0; i < sags_.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double l0 = free_length_at_zero_[i] - winch_.drum_radius * angle_[i];
+      sags_[i] = l0 > 0.0 ? model::catenary_sag(model::cable_fixed_end(pose_, cables_, i),
+                                                model::cable_attachment_end(pose_, cables_, i), l0,
+                                                catenary_cables_[k], catenary_forces_[k])
+                          : 0.0;
+    }
+  } else {
+    anchor_tensions_ = tensions_work_;
+  }
   encoder_changes_ = -winch_.drum_radius * angle_;
   encoder_rates_ = -winch_.drum_radius * rate_;
   update_max_step();  // the cables stiffen as they are wound in

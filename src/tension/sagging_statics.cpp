@@ -1,6 +1,8 @@
 #include "cdpr/tension/sagging_statics.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "cdpr/core/error.hpp"
@@ -37,10 +39,15 @@ SaggingStatics sagging_static_tensions(const model::RobotModel& robot,
   out.forces.assign(static_cast<std::size_t>(m), {});
   Matrix3X directions = state.unit_vectors;
   std::vector<model::CatenarySolution> solutions(static_cast<std::size_t>(m));
+  // A heavy cable cannot pull with less than its own weight asks for: where the distribution
+  // wants less, that cable's lower limit is raised to what it can do and the distribution rerun.
+  VectorX floor = robot.tension_min();
+  std::unique_ptr<TensionDistributor> raised;
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     out.iterations = pass + 1;
-    out.distribution = distributor.solve(out.wrench_matrix, wrench, out.attachment_tensions);
-    bool lengths_found = true;
+    out.distribution =
+        (raised ? *raised : distributor).solve(out.wrench_matrix, wrench, out.attachment_tensions);
+    bool lengths_found = true, floor_raised = false;
     double moved = 0.0;
     for (Eigen::Index i = 0; i < m; ++i) {
       const model::CatenaryCable cable{cables.mass_per_length[i] * robot.gravity(),
@@ -57,9 +64,14 @@ SaggingStatics sagging_static_tensions(const model::RobotModel& robot,
         continue;
       }
       double length = 0.0;
-      lengths_found =
-          model::unstrained_length_for_tension(fixed, attachment, tau, cable, length, sol) &&
-          lengths_found;
+      const bool found =
+          model::unstrained_length_for_tension(fixed, attachment, tau, cable, length, sol);
+      lengths_found = found && lengths_found;
+      if (!found && sol.tension_attachment > tau && sol.tension_attachment > floor[i] &&
+          sol.tension_attachment < robot.tension_max()[i]) {
+        floor[i] = sol.tension_attachment * (1.0 + 1e-9);
+        floor_raised = true;
+      }
       out.unstrained_lengths[i] = length;
       if (sol.tension_attachment > 0.0) {
         const Vector3 d = model::attachment_direction(sol);
@@ -72,6 +84,14 @@ SaggingStatics sagging_static_tensions(const model::RobotModel& robot,
       out.wrench_matrix.col(i).tail<3>() = state.attachments_world.col(i).cross(directions.col(i));
     }
     out.converged = lengths_found && moved <= kDirectionTolerance;
+    if (floor_raised) {
+      model::RobotDescription d = robot.description();
+      for (Eigen::Index i = 0; i < m; ++i)
+        d.cables[static_cast<std::size_t>(i)].tension_min = floor[i];
+      raised = std::make_unique<TensionDistributor>(model::RobotModel(std::move(d)),
+                                                    distributor.settings());
+      continue;
+    }
     if (moved <= kDirectionTolerance) break;
   }
   for (Eigen::Index i = 0; i < m; ++i) {

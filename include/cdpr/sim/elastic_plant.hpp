@@ -20,6 +20,18 @@
 //! ω_max² = k_max·r²/J + Σk_i·(1/m + ρ²/I_min) (a Gershgorin bound on the cable–drum and
 //! cable–platform modes, k = EA/l0, ρ the largest attachment distance from the CoM), and λ·h ≤ 1
 //! for the damping and friction rates λ (docs/plant.md).
+//!
+//! Sagging cables (mass_per_length > 0 for some cable, docs/geometry_sag.md): cable i is then an
+//! elastic catenary (model/catenary.hpp) of unstrained length l0_i from its fixed end to B_i,
+//! solved quasi-statically at every evaluation of the dynamics (warm-started Newton, at most
+//! kCatenaryIterations steps). It pulls the platform with its end force, T_att = tension at the
+//! attachment plus the damping term above, along its tangent there (not along the chord); the drum
+//! feels T_anc·(1 + T_anc/(2·EA)) + damping, T_anc the tension at the anchor end. The damping acts,
+//! as for the straight cable, on the chord's stretch rate while the chord is longer than l0. With
+//! every mass_per_length 0 none of this runs: the straight code path is today's, bit for bit.
+#include <vector>
+
+#include "cdpr/model/catenary.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/sim/plant.hpp"
@@ -30,6 +42,8 @@ namespace cdpr::sim {
 struct CableSettings {
   VectorX stiffness;     //!< EA per cable, N
   double damping = 0.0;  //!< D, N·s: damping coefficient D/l0 (N·s/m) of a cable
+  //! kg per unstrained metre, one per cable (≥ 0); empty or all 0: straight massless cables.
+  VectorX mass_per_length = VectorX();
 };
 
 struct WinchSettings {
@@ -75,6 +89,16 @@ class ElasticPlant final : public Plant {
   //! Holding-torque step: the largest h (s) that the fastest-mode bound allows at this state.
   double max_step() const { return max_step_; }
   const CableSettings& cable_settings() const { return cables_settings_; }
+  //! True when some cable has mass: the catenary code path.
+  bool sagging() const { return sagging_; }
+  //! Each cable's largest distance from its chord, m, at the current state (0 when straight).
+  const VectorX& cable_sags() const { return sags_; }
+  //! Tension at each cable's fixed end, N (equal to cable_tensions() when straight).
+  const VectorX& anchor_tensions() const { return anchor_tensions_; }
+  //! Catenary solves that ran out of iterations since construction (the last iterate was used).
+  long long catenary_failures() const { return catenary_failures_; }
+  //! Newton steps allowed per catenary solve in the loop (warm-started, 1–3 are typical).
+  static constexpr int kCatenaryIterations = 30;
   const WinchSettings& winch_settings() const { return winch_; }
 
  private:
@@ -82,6 +106,9 @@ class ElasticPlant final : public Plant {
   void derivative(const model::PlatformPose& pose, const TwistVector& twist, const VectorX& angle,
                   const VectorX& rate, const VectorX& torques, const Vector6& external_wrench,
                   Vector6& acceleration, VectorX& angular_acceleration);
+  //! The cables' wrench and tensions when they sag (fills tensions_work_, drum_force_).
+  Vector6 sagging_cable_wrench(const model::PlatformPose& pose, const VectorX& angle,
+                               const VectorX& rate);
   void refresh_outputs();  //!< tensions_, encoders at the current state
   void update_max_step();
 
@@ -95,6 +122,11 @@ class ElasticPlant final : public Plant {
   VectorX tensions_, encoder_changes_, encoder_rates_;
   double max_step_ = 1e30;
   double platform_compliance_ = 0.0;  //!< 1/m + ρ²/I_min, 1/kg
+  bool sagging_ = false;
+  std::vector<model::CatenaryCable> catenary_cables_;   //!< w = mass_per_length·g, EA
+  std::vector<model::CatenaryForces> catenary_forces_;  //!< last solve per cable: the warm start
+  VectorX sags_, anchor_tensions_, anchor_work_;
+  long long catenary_failures_ = 0;
   // Workspaces (sized in the constructor).
   model::CableState cables_;
   model::DynamicsTerms dynamics_;
