@@ -1,6 +1,7 @@
 #pragma once
 // The cdpr subcommands. Each returns the process exit status; errors propagate as exceptions and
 // main() turns them into one line on stderr.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ void print_progress(const sim::SimulationProgress& progress);
 struct InspectArgs {
   std::string robot;
   std::vector<double> pose;
+  std::optional<double> sag_mass_per_length;  //!< --sag, kg/m
+  std::optional<double> sag_stiffness;        //!< --stiffness, N
 };
 int run_inspect(const InspectArgs& args);
 

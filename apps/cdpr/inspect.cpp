@@ -14,7 +14,17 @@ int run_inspect(const InspectArgs& args) {
   const model::RobotModel robot = io::load_robot(args.robot);
   std::string json;
   try {
-    json = io::inspect_json(robot, x);
+    if (args.sag_mass_per_length) {
+      io::InspectSag sag;
+      sag.mass_per_length = *args.sag_mass_per_length;
+      if (args.sag_stiffness) sag.stiffness = *args.sag_stiffness;
+      json = io::inspect_json(robot, x, sag);
+    } else {
+      if (args.sag_stiffness)
+        throw InputError("stiffness", format_number(*args.sag_stiffness),
+                         "--stiffness only with --sag");
+      json = io::inspect_json(robot, x);
+    }
   } catch (const InputError& e) {
     // The library's "pose" is the command line's --pose.
     throw InputError("--" + e.field(), e.value(), e.expected());

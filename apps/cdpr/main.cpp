@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")
       ->required()
       ->expected(6);
+  cmd_inspect->add_option("--sag", inspect.sag_mass_per_length,
+                          "static tensions with sagging cables of this mass per length (kg/m)");
+  cmd_inspect->add_option("--stiffness", inspect.sag_stiffness,
+                          "with --sag: the cables' EA (N; default inextensible)");
 
   SimulateArgs simulate;
   auto* cmd_sim =

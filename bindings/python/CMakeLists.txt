@@ -10,7 +10,7 @@ set(CDPR_PYTHON_MODULE_INSTALL_DIR
 # NO_EXTRAS: no LTO (the serial LTO link costs minutes on a shared 2-core machine, for a module
 # whose work happens in the static libraries anyway).
 pybind11_add_module(cdpr_python MODULE NO_EXTRAS
-  module.cpp convert.cpp robot.cpp scenario.cpp loop.cpp run.cpp analysis.cpp)
+  module.cpp convert.cpp robot.cpp scenario.cpp loop.cpp run.cpp analysis.cpp catenary.cpp)
 set_target_properties(cdpr_python PROPERTIES
   OUTPUT_NAME _cdpr
   LIBRARY_OUTPUT_DIRECTORY ${CDPR_PYTHON_BUILD_DIR}/cdpr)

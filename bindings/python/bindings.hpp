@@ -27,5 +27,6 @@ void bind_scenario(py::module_& m);
 void bind_loop(py::module_& m);
 void bind_run(py::module_& m);
 void bind_analysis(py::module_& m);
+void bind_catenary(py::module_& m);
 
 }  // namespace cdpr::python

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_cdpr, m) {
   cdpr::python::bind_loop(m);
   cdpr::python::bind_run(m);
   cdpr::python::bind_analysis(m);
+  cdpr::python::bind_catenary(m);
 }

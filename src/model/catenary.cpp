@@ -12,10 +12,13 @@ namespace {
 
 // A horizontal span below this fraction of the cable's size is a vertical chord: H = 0 exactly.
 constexpr double kVerticalSpan = 1e-13;
-// Newton stops when the end point is this close to the attachment, relative to L0 + chord.
-constexpr double kEndPointTolerance = 1e-13;
+// Newton stops when the end point is this close to the attachment, relative to L0 + chord (a
+// few rounding units: a nearly taut inextensible cable turns 1e-13 of end point into 1 % of
+// tension), or when its step no longer changes the forces.
+constexpr double kEndPointTolerance = 1e-15;
+constexpr double kStepTolerance = 1e-15;
 // An iterate that no step improves is accepted when already this close (rounding floor).
-constexpr double kStagnationTolerance = 1e-9;
+constexpr double kStagnationTolerance = 1e-12;
 
 double compliance(const CatenaryCable& cable) { return 1.0 / cable.stiffness; }  // 0 when EA = ∞
 
@@ -189,6 +192,10 @@ CatenarySolution solve_catenary(const Vector3& anchor, const Vector3& attachment
     const double dh = -(e.dz_dv * rx - e.dx_dv * rz) / det;
     const double dv = -(-e.dz_dh * rx + e.dx_dh * rz) / det;
     if (!std::isfinite(dh) || !std::isfinite(dv)) break;
+    if (std::abs(dh) + std::abs(dv) <= kStepTolerance * (h + std::abs(v0) + w * l0)) {
+      residual = 0.0;  // at the rounding floor: the forces are as good as they get
+      break;
+    }
     // H stays positive: a step that would cross zero goes a tenth of the way instead.
     double alpha = dh < -0.9 * h ? -0.9 * h / dh : 1.0;
     bool improved = false;

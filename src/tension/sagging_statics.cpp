@@ -12,7 +12,7 @@ namespace cdpr::tension {
 namespace {
 
 // The directions have settled when no unit tangent moves by more than this between passes.
-constexpr double kDirectionTolerance = 1e-13;
+constexpr double kDirectionTolerance = 1e-10;  // the tensions are found to ~1e-10
 constexpr int kMaxPasses = 100;
 
 }  // namespace

@@ -245,7 +245,7 @@ TEST(Catenary, UnstrainedLengthForTensionRoundTrips) {
         const bool ok =
             unstrained_length_for_tension(sp.anchor, sp.attachment, tau, cable, l0, sol);
         if (!ok) continue;  // a tension below what the cable's weight needs (5 N, long spans)
-        EXPECT_NEAR(sol.tension_attachment, tau, 1e-9 * tau);
+        EXPECT_NEAR(sol.tension_attachment, tau, 1e-8 * tau);  // a taut rigid cable: ill-conditioned
         const CatenarySolution again = solve_catenary(sp.anchor, sp.attachment, l0, cable);
         EXPECT_NEAR(again.tension_attachment, tau, 1e-6 * tau);
       }

@@ -25,6 +25,7 @@ from ._cdpr import (  # noqa: F401  (re-exported)
     State,
     Trajectory,
     capacity_margin,
+    catenary,
     controller_names,
     import_caspr,
     load_robot,
@@ -38,7 +39,7 @@ from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
     "Controller", "InputError", "Plant", "Robot", "Run", "Scenario", "State", "Trajectory",
-    "capacity_margin", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
+    "capacity_margin", "catenary", "controller_names", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
     "make_trajectory", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
 

@@ -14,6 +14,7 @@ from ._cdpr import (
     State as State,
     Trajectory as Trajectory,
     capacity_margin as capacity_margin,
+    catenary as catenary,
     controller_names as controller_names,
     import_caspr as import_caspr,
     load_robot as load_robot,

@@ -108,5 +108,12 @@ def workspace(robot: Robot, box: npt.ArrayLike, step: float,
     """The workspace grid of `cdpr workspace`: pose (n, 6), feasible, capacity_margin (N),
     min_static_tension, max_static_tension (N) in workspace.csv's order; poses, feasible_count,
     volume (m^3)."""
+def catenary(anchor: npt.ArrayLike, attachment: npt.ArrayLike, unstrained_length: float,
+             mass_per_length: float, stiffness: float, gravity: float = 9.81) -> dict[str, Any]:
+    """One sagging cable, Irvine's elastic catenary (m, kg/m, N; stiffness inf: inextensible):
+    force_on_attachment, force_on_anchor (3-vectors, N, world frame, z up), tension_attachment,
+    tension_anchor (N), sag (m, the largest distance from the chord), horizontal_force (N),
+    status ("converged" or "slack"), iterations. ValueError for an inextensible cable shorter
+    than its chord."""
 def import_caspr(bodies: str, cables: str, cable_set: str = "") -> Robot:
     """A robot from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""

@@ -1,6 +1,7 @@
 #pragma once
 //! What `cdpr inspect` prints: the model at one pose as JSON (lengths, W, M, g, the static
 //! tensions), as a library call so the CLI and bindings share it.
+#include <limits>
 #include <string>
 
 #include "cdpr/core/types.hpp"
@@ -14,5 +15,20 @@ namespace cdpr::io {
 //! docs/interfaces.md). Pretty-printed with two-space indentation, no trailing newline.
 //! Throws InputError (field "pose") for a non-finite pose or one where a cable has zero length.
 std::string inspect_json(const model::RobotModel& model, const PoseVector& x);
+
+//! Sagging cables for inspect (`--sag`, `--stiffness`): every cable's mass per unstrained metre
+//! and its axial stiffness (+∞: inextensible, the default, as the robot file knows no stiffness).
+struct InspectSag {
+  double mass_per_length = 0.0;                                //!< kg/m, ≥ 0
+  double stiffness = std::numeric_limits<double>::infinity();  //!< EA, N, > 0
+};
+
+//! The same document with the static tensions of sagging cables (tension/sagging_statics.hpp):
+//! static_tensions, feasible, static_tension_case and static_wrench_error are theirs (tensions at
+//! the attachments), and it adds sag (m per cable, the largest distance from the chord),
+//! anchor_tensions (N per cable, at the anchor end), unstrained_lengths (m) and sag_converged.
+//! Throws InputError (field "sag" or "stiffness") for a negative mass or a stiffness ≤ 0.
+std::string inspect_json(const model::RobotModel& model, const PoseVector& x,
+                         const InspectSag& sag);
 
 }  // namespace cdpr::io
