@@ -49,6 +49,10 @@ std::string timeseries_csv(const sim::Record& record) {
   const bool cable_tensions = record.has_cable_tensions;
   if (cable_tensions)
     for (int i = 1; i <= m; ++i) out += ",cable_tension_" + std::to_string(i);
+  // Sagging cables: each one's sag (m), docs/geometry_sag.md.
+  const bool cable_sags = record.has_cable_sags;
+  if (cable_sags)
+    for (int i = 1; i <= m; ++i) out += ",cable_sag_" + std::to_string(i);
   out += '\n';
   for (std::size_t k = 0; k < record.size(); ++k) {
     detail::append_shortest(out, record.time[k]);
@@ -70,6 +74,8 @@ std::string timeseries_csv(const sim::Record& record) {
     if (cable_tensions)
       for (int i = 0; i < m; ++i)
         out += ',', detail::append_shortest(out, record.cable_tensions[k][i]);
+    if (cable_sags)
+      for (int i = 0; i < m; ++i) out += ',', detail::append_shortest(out, record.cable_sags[k][i]);
     out += '\n';
   }
   return out;

@@ -20,6 +20,7 @@ void Record::reserve(std::size_t n) {
   diagnostics.reserve(n);
   control_time_us.reserve(n);
   if (has_cable_tensions) cable_tensions.reserve(n);
+  if (has_cable_sags) cable_sags.reserve(n);
 }
 
 void Record::resize(std::size_t n) {
@@ -35,6 +36,7 @@ void Record::resize(std::size_t n) {
   diagnostics.resize(n);
   control_time_us.resize(n, 0.0);
   if (has_cable_tensions) cable_tensions.resize(n, zero);
+  if (has_cable_sags) cable_sags.resize(n, zero);
 }
 
 namespace {

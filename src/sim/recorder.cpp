@@ -20,6 +20,7 @@ void Recorder::on_tick(const Tick& tick) {
   record_.diagnostics[i] = *tick.diagnostics;
   record_.control_time_us[i] = tick.control_time_us;
   if (record_.has_cable_tensions) record_.cable_tensions[i] = plant.cable_tensions();
+  if (record_.has_cable_sags) record_.cable_sags[i] = plant.cable_sags();
   recorded_ = i + 1;
 }
 

@@ -74,6 +74,7 @@ SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
   const trajectory::TrajectorySample start = reference.sample(0.0);
   plant.set_state({start.pose.head<3>(), start.rotation}, TwistVector::Zero());
   record.has_cable_tensions = plant.cable_tensions().size() == m;
+  record.has_cable_sags = plant.cable_sags().size() == m;
   record.resize(num_samples);  // every buffer allocated here, filled in place below
   Recorder recorder(record, plant.model());
 

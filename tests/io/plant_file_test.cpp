@@ -109,5 +109,35 @@ TEST(PlantFile, ARunWithCablesWritesTheirTensions) {
             std::string::npos);
 }
 
+TEST(PlantFile, SaggingCablesReachThePlantAndTheTimeseries) {
+  const std::string winches =
+      "  winches: {drum_radius: 0.05, inertia: 0.01, viscous_friction: 0.05, coulomb_friction: "
+      "0.5, max_torque: 1000.0}\n";
+  const Scenario one =
+      parse(kHead + "plant:\n  cables: {stiffness: 3.0e6, mass_per_length: 0.14}\n" + winches);
+  EXPECT_EQ(one.plant->cables->mass_per_length, VectorX::Constant(8, 0.14));
+  const Scenario each = parse(kHead +
+                              "plant:\n  cables: {stiffness: 3.0e6, mass_per_length: [0.1, 0.2, "
+                              "0.3, 0.4, 0.5, 0.6, 0.7, 0]}\n" +
+                              winches);
+  EXPECT_EQ(each.plant->cables->mass_per_length[6], 0.7);
+  EXPECT_EQ(each.plant->cables->mass_per_length[7], 0.0);
+  for (const char* bad : {"-0.1", "[0.1, 0.2]", "x"}) {
+    const std::string message = error_of(
+        kHead + "plant:\n  cables: {stiffness: 3.0e6, mass_per_length: " + bad + "}\n" + winches);
+    EXPECT_NE(message.find("plant.cables.mass_per_length"), std::string::npos) << message;
+  }
+  const RunOutput run = run_scenario(one, "smc");
+  ASSERT_EQ(run.result.status, sim::SimulationStatus::completed) << run.result.message;
+  const std::string csv = timeseries_csv(run.result.record);
+  EXPECT_NE(csv.find(",cable_tension_8,cable_sag_1,"), std::string::npos);
+  EXPECT_NE(csv.find(",cable_sag_8\n"), std::string::npos);
+  ASSERT_TRUE(run.result.record.has_cable_sags);
+  EXPECT_GT(run.result.record.cable_sags.back().minCoeff(), 0.0);
+  // Straight cables write no sag columns.
+  const RunOutput straight = run_scenario(parse(kHead + kPlant), "smc");
+  EXPECT_EQ(timeseries_csv(straight.result.record).find("cable_sag"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cdpr::io

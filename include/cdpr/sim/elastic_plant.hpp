@@ -91,8 +91,8 @@ class ElasticPlant final : public Plant {
   const CableSettings& cable_settings() const { return cables_settings_; }
   //! True when some cable has mass: the catenary code path.
   bool sagging() const { return sagging_; }
-  //! Each cable's largest distance from its chord, m, at the current state (0 when straight).
-  const VectorX& cable_sags() const { return sags_; }
+  //! Each cable's largest distance from its chord, m, at the current state (empty when straight).
+  const VectorX& cable_sags() const override { return sagging_ ? sags_ : no_sags_; }
   //! Tension at each cable's fixed end, N (equal to cable_tensions() when straight).
   const VectorX& anchor_tensions() const { return anchor_tensions_; }
   //! Catenary solves that ran out of iterations since construction (the last iterate was used).
@@ -125,7 +125,7 @@ class ElasticPlant final : public Plant {
   bool sagging_ = false;
   std::vector<model::CatenaryCable> catenary_cables_;   //!< w = mass_per_length·g, EA
   std::vector<model::CatenaryForces> catenary_forces_;  //!< last solve per cable: the warm start
-  VectorX sags_, anchor_tensions_, anchor_work_;
+  VectorX sags_, no_sags_, anchor_tensions_, anchor_work_;
   long long catenary_failures_ = 0;
   // Workspaces (sized in the constructor).
   model::CableState cables_;

@@ -45,6 +45,10 @@ class Plant {
   //! the cables are rigid (the input tensions are then exactly what acts).
   virtual const VectorX& cable_tensions() const { return no_values_; }
 
+  //! Each cable's sag (its largest distance from its chord, m) when the cables have mass; empty
+  //! otherwise.
+  virtual const VectorX& cable_sags() const { return no_values_; }
+
   //! Winch encoders (empty when the plant has no winches): the change of each cable's paid-out
   //! length since set_state (m, + = paid out) and its rate (m/s), from the drum angles.
   virtual const VectorX& encoder_length_changes() const { return no_values_; }

@@ -22,6 +22,9 @@ struct Record {
   //! With an elastic plant only (else empty): the tension of each cable at the platform at t_k, N.
   bool has_cable_tensions = false;
   std::vector<VectorX> cable_tensions;
+  //! With sagging cables only (else empty): each cable's largest distance from its chord, m.
+  bool has_cable_sags = false;
+  std::vector<VectorX> cable_sags;
 
   std::size_t size() const { return time.size(); }
   void reserve(std::size_t n);
