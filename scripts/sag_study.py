@@ -10,7 +10,7 @@ docs/figures/sag_study.png.
    tensions move from the straight cables' and the anchor-to-attachment tension gap.
 2. One cable (`cdpr.catenary`): sag against tension for 10 m and 15 m spans at 30° (figure, left).
 3. Tracking with a sagging plant and a straight-cable controller model: `cdpr simulate` of
-   scenarios/paper_as_built_sag.yaml and scenarios/cogiro_as_built_sag.yaml with
+   scenarios/paper_sag.yaml and scenarios/cogiro_sag.yaml (elastic cables on winches) with
    plant.cables.mass_per_length set to each mass of MASSES, every controller (figure, right).
 """
 import argparse
@@ -24,8 +24,7 @@ import yaml
 CABLES = [("6 mm steel", 0.14, 3.0e6), ("6 mm Dyneema", 0.022, 3.0e5)]
 ROBOTS = [("stand-in", "robots/hephaestus_standin.yaml", [2.0, -1.0, 4.0, 0.0, 0.0, 0.0]),
           ("CoGiRo", "robots/cogiro.yaml", [-1.0, -1.0, 3.0, 0.0, 0.0, 0.0])]
-SCENARIOS = [("stand-in", "scenarios/paper_as_built_sag.yaml"),
-             ("CoGiRo", "scenarios/cogiro_as_built_sag.yaml")]
+SCENARIOS = [("stand-in", "scenarios/paper_sag.yaml"), ("CoGiRo", "scenarios/cogiro_sag.yaml")]
 MASSES = [0.0, 0.022, 0.14, 0.5, 1.0]  # kg/m: straight, Dyneema, steel, heavier (16 mm), 22 mm
 CONTROLLERS = ["pid_plus", "smc", "mpc"]
 
@@ -113,16 +112,18 @@ def tracking(cdpr, out):
                     m = {"status": "failed"}
                 results[(name, mass, c)] = m
     print("| robot | mass per length (kg/m) | " +
-          " | ".join(f"{c} max e_trans (mm)" for c in CONTROLLERS) + " |")
-    print("|---|---|" + "---|" * len(CONTROLLERS))
+          " | ".join(f"{c} max / RMS e_trans (mm)" for c in CONTROLLERS) + " | SMC min cable tension (N) |")
+    print("|---|---|" + "---|" * (len(CONTROLLERS) + 1))
     for name, _ in SCENARIOS:
         for mass in MASSES:
             cells = []
             for c in CONTROLLERS:
                 m = results[(name, mass, c)]
                 e = m.get("max_translation_error")
-                cells.append(f"{1e3 * e:.3f}" if e is not None and m.get("status") == "completed"
-                             else str(m.get("status")))
+                cells.append(f"{1e3 * e:.3f} / {1e3 * m['rms_translation_error']:.3f}"
+                             if e is not None and m.get("status") == "completed" else "div.")
+            smc = results[(name, mass, "smc")]
+            cells.append(f"{smc.get('min_cable_tension', float('nan')):.1f}")
             print(f"| {name} | {mass} | " + " | ".join(cells) + " |")
     return results
 
