@@ -245,7 +245,8 @@ TEST(Catenary, UnstrainedLengthForTensionRoundTrips) {
         const bool ok =
             unstrained_length_for_tension(sp.anchor, sp.attachment, tau, cable, l0, sol);
         if (!ok) continue;  // a tension below what the cable's weight needs (5 N, long spans)
-        EXPECT_NEAR(sol.tension_attachment, tau, 1e-8 * tau);  // a taut rigid cable: ill-conditioned
+        // 1e-8: a taut rigid cable is ill-conditioned (dT/dL0 ~ 1e8 N/m).
+        EXPECT_NEAR(sol.tension_attachment, tau, 1e-8 * tau);
         const CatenarySolution again = solve_catenary(sp.anchor, sp.attachment, l0, cable);
         EXPECT_NEAR(again.tension_attachment, tau, 1e-6 * tau);
       }

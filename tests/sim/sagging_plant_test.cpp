@@ -151,6 +151,22 @@ TEST(SaggingPlant, ZeroMassIsTheStraightCodePathExactly) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(a.cable_tensions()[i], b.cable_tensions()[i]);
 }
 
+TEST(SaggingPlant, GivenTensionsAreTheAttachmentTensions) {
+  const auto model = test::standin_robot();
+  ElasticPlant plant(*model, sagging_cables(0.3), winch());
+  plant.set_state_with_tensions(start_pose(), TwistVector::Zero(), VectorX::Constant(8, 500.0));
+  const VectorX l0 = plant.unstretched_lengths();
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_NEAR(plant.cable_tensions()[i], 500.0, 1e-6) << i;
+    // The catenary solved here from the plant's unstrained length agrees.
+    const Vector3 b = model->attachments_platform().col(i) + start_pose().position_world;
+    const model::CatenarySolution sol = model::solve_catenary(model->anchors_world().col(i), b,
+                                                              l0[i], {0.3 * model->gravity(), 3e6});
+    EXPECT_NEAR(sol.tension_attachment, 500.0, 1e-6) << i;
+    EXPECT_NEAR(sol.tension_anchor, plant.anchor_tensions()[i], 1e-6) << i;
+  }
+}
+
 TEST(SaggingPlant, RejectsBadMassPerLength) {
   const auto model = test::standin_robot();
   CableSettings c = sagging_cables(0.1);
