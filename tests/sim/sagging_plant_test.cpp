@@ -167,6 +167,29 @@ TEST(SaggingPlant, GivenTensionsAreTheAttachmentTensions) {
   }
 }
 
+TEST(SaggingPlant, ThrownUpTheCablesGoSlackAndTheSolverKeepsUp) {
+  // Thrown upwards at 2 m/s: the lower cables lose their stretch and hang (a heavy cable never
+  // pushes and never drops to zero: it pulls with its weight's share), then tighten again.
+  const auto model = test::standin_robot();
+  ElasticPlant plant(*model, sagging_cables(0.14, 3e6, 2e3), winch());
+  plant.set_state(start_pose(), TwistVector::Zero());
+  const VectorX torques = 0.05 * plant.anchor_tensions();
+  TwistVector upward = TwistVector::Zero();
+  upward[2] = 2.0;
+  plant.set_state_with_tensions(start_pose(), upward, plant.cable_tensions());
+  double least = 1e30, deepest = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    plant.advance(k * 1e-3, 1e-3, 2, torques, {});
+    ASSERT_TRUE(plant.state_is_finite()) << k;
+    least = std::min(least, plant.cable_tensions().minCoeff());
+    deepest = std::max(deepest, plant.cable_sags().maxCoeff());
+  }
+  EXPECT_EQ(plant.catenary_failures(), 0);
+  EXPECT_GE(least, 0.0);
+  EXPECT_LT(least, 50.0);   // some cable went (nearly) slack
+  EXPECT_GT(deepest, 0.2);  // and hung deep
+}
+
 TEST(SaggingPlant, RejectsBadMassPerLength) {
   const auto model = test::standin_robot();
   CableSettings c = sagging_cables(0.1);
