@@ -22,6 +22,8 @@ void print_progress(const sim::SimulationProgress& progress);
 struct InspectArgs {
   std::string robot;
   std::vector<double> pose;
+  std::optional<double> sag_mass_per_length;  //!< --sag, kg/m
+  std::optional<double> sag_stiffness;        //!< --stiffness, N
 };
 int run_inspect(const InspectArgs& args);
 

@@ -46,6 +46,7 @@ from ._cdpr import (  # noqa: F401  (re-exported)
     Trajectory,
     __version__,
     capacity_margin,
+    catenary,
     controller_names,
     forward_kinematics,
     make_controller,
@@ -57,7 +58,7 @@ from .timeseries import parse_timeseries as _parse_timeseries
 
 __all__ = [
     "Controller", "InputError", "InputTypeError", "PlausibilityWarning", "Plant", "PreflightWarning", "Robot", "Run", "Scenario", "State", "Trajectory",
-    "capacity_margin", "controller_names", "forward_kinematics", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
+    "capacity_margin", "catenary", "controller_names", "forward_kinematics", "import_caspr", "load_robot", "load_scenario", "make_controller", "make_plant",
     "make_trajectory", "preflight", "robot_from_dict", "scenario_from_dict", "simulate", "workspace",
 ]
 

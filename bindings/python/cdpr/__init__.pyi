@@ -16,6 +16,7 @@ from ._cdpr import (
     Trajectory as Trajectory,
     __version__ as __version__,
     capacity_margin as capacity_margin,
+    catenary as catenary,
     controller_names as controller_names,
     forward_kinematics as forward_kinematics,
     make_controller as make_controller,

@@ -129,3 +129,10 @@ def forward_kinematics(robot: Robot, lengths: npt.ArrayLike,
 def import_caspr(bodies: str, cables: str, cable_set: str = "",
                  tension_min: float | None = None) -> tuple[Robot, list[str]]:
     """(robot, warnings) from a CASPR model (BODIES.xml, CABLES.xml), as `cdpr import caspr`."""
+def catenary(anchor: npt.ArrayLike, attachment: npt.ArrayLike, unstrained_length: float,
+             mass_per_length: float, stiffness: float, gravity: float = 9.81) -> dict[str, Any]:
+    """One sagging cable, Irvine's elastic catenary (m, kg/m, N; stiffness inf: inextensible):
+    force_on_attachment, force_on_anchor (3-vectors, N, world frame, z up), tension_attachment,
+    tension_anchor (N), sag (m, the largest distance from the chord), horizontal_force (N),
+    status ("converged" or "slack"), iterations. ValueError for an inextensible cable shorter
+    than its chord."""
