@@ -19,6 +19,8 @@ constexpr double kMaxDamping = 1e10;
 // A parameter is reported undetermined when it carries this share of an undetermined direction.
 constexpr double kUndeterminedShare = 0.2;
 constexpr int kGauge = 6;
+// The largest length residual (m) of a start pose from the nominal robot's FK that still counts.
+constexpr double kStartFitResidual = 0.1;
 
 const char* const kAxis[3] = {"x", "y", "z"};
 
@@ -140,7 +142,10 @@ CalibrationResult calibrate(const model::RobotModel& nominal, const CalibrationM
       e.poses[static_cast<std::size_t>(j)] =
           model::PlatformPose::from_vector(data.poses->row(j).transpose());
   } else {
-    model::ForwardKinematics fk(nominal);
+    // The nominal robot is off by what calibration is for (millimetres): its best fit counts.
+    model::ForwardKinematicsSettings fk_settings;
+    fk_settings.max_fit_residual = kStartFitResidual;
+    model::ForwardKinematics fk(nominal, fk_settings);
     model::PlatformPose guess;
     int failures = 0;
     for (int j = 0; j < layout.N; ++j) {
@@ -155,8 +160,8 @@ CalibrationResult calibrate(const model::RobotModel& nominal, const CalibrationM
     }
     if (failures > 0)
       result.warnings.push_back(std::to_string(failures) +
-                                " rows have no forward kinematics on the nominal robot; their "
-                                "poses start from the best fit found");
+                                " rows have no pose on the nominal robot within 0.1 m of their "
+                                "lengths; their poses start from the best fit found");
   }
 
   VectorX r;

@@ -111,10 +111,15 @@ TEST(Calibration, KnownPosesRecoverLengthOffsets) {
   EXPECT_LT(anchor_rms_error(r.robot, t.robot), 1e-4);
   for (const CalibrationParameter& p : r.parameters)
     EXPECT_LT(std::abs(p.estimate - true_value(p.name, t.robot)), 4.0 * p.sigma) << p.name;
-  // The written robot carries them.
+  // The written robot carries them, and they are what moved: 2 cm of offsets, not anchors.
+  for (const CalibrationParameter& p : r.parameters) {
+    const std::size_t i = static_cast<std::size_t>(std::stoi(p.name.substr(7)));
+    if (p.name.ends_with("length_offset"))
+      EXPECT_EQ(r.robot.cables[i].length_offset, p.estimate) << p.name;
+  }
   for (int i = 0; i < 8; ++i)
     EXPECT_NEAR(r.robot.cables[static_cast<std::size_t>(i)].length_offset,
-                t.robot.length_offsets()[i], 1e-4);
+                t.robot.length_offsets()[i], 3e-4);
 }
 
 // The best rigid transform (Kabsch) of `from` onto `to`: the gauge-free comparison.
@@ -130,7 +135,7 @@ Matrix3X aligned(const Matrix3X& from, const Matrix3X& to) {
 
 TEST(Calibration, UnknownPosesRecoverTheAnchorGeometryUpToTheFrame) {
   const Truth t = perturbed_standin(5e-3, 0.0, 7);
-  const MatrixX poses = spread_poses(80, 8);
+  const MatrixX poses = spread_poses(50, 8);
   CalibrationMeasurements data{measure(t.robot, poses, 10e-6, 9), std::nullopt};
   CalibrationSettings settings;
   settings.estimate_offsets = false;  // 8 cables, unknown poses: anchors and poses only

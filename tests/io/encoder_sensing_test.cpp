@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cdpr/core/error.hpp"
@@ -13,13 +15,15 @@
 #include "cdpr/io/study.hpp"
 #include "support/paths.hpp"
 #include "support/short_loops.hpp"
-#include "yaml_util.hpp"
 
 namespace cdpr::io {
 namespace {
 
 std::string scenario_text(const std::string& name) {
-  return detail::read_text_file(test::source_dir() + "/scenarios/" + name + ".yaml");
+  std::ifstream in(test::source_dir() + "/scenarios/" + name + ".yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 Scenario with_plant(const std::string& name, const std::string& plant_block) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 #include <vector>
@@ -86,6 +87,8 @@ TEST(ForwardKinematics, ExactLengthsGiveTheTruePoseOnEveryShippedRobot) {
     ASSERT_EQ(poses.size(), 50u) << "too few feasible poses sampled";
     ForwardKinematics fk(model);
     std::mt19937 rng(3);
+    double worst = 0.0;
+    int most_iterations = 0;
     for (const PoseVector& truth : poses) {
       const VectorX L = lengths_at(model, truth);
       // Warm start: the pose of a moment ago (a few cm, a few degrees away).
@@ -98,7 +101,12 @@ TEST(ForwardKinematics, ExactLengthsGiveTheTruePoseOnEveryShippedRobot) {
       EXPECT_LT(rotation_error(r, truth), 1e-9);
       EXPECT_LT(r.max_residual, 1e-10);
       EXPECT_LT(r.iterations, 20);
+      worst = std::max(worst, position_error(r, truth));
+      most_iterations = std::max(most_iterations, r.iterations);
     }
+    const std::string name = std::filesystem::path(file).stem().string();
+    RecordProperty(name + "_max_position_error_m", format_number(worst));
+    RecordProperty(name + "_max_iterations", most_iterations);
   }
 }
 
@@ -173,6 +181,7 @@ TEST(ForwardKinematics, ErrorFromLengthNoiseMatchesTheCovariance) {
       sum += e.dot(cov.ldlt().solve(e));
     }
     const double mean = sum / trials;
+    RecordProperty("mean_mahalanobis2_at_z_" + format_number(truth[2]), format_number(mean));
     const double band = 4.0 * std::sqrt(12.0 / trials);
     EXPECT_NEAR(mean, 6.0, band);
   }
