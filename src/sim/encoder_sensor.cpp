@@ -6,7 +6,6 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
-#include "cdpr/model/dynamics.hpp"
 
 namespace cdpr::sim {
 
@@ -18,7 +17,9 @@ EncoderSensor::EncoderSensor(const model::RobotModel& controllers_model,
       period_(control_period),
       generator_(std::move(generator)),
       fk_(controllers_model),
-      stiffness_(std::move(nominal_stiffness)) {
+      stiffness_(std::move(nominal_stiffness)),
+      distributor_(controllers_model),
+      nominal_cables_(model::make_cable_state(controllers_model)) {
   if (!(settings_.length_noise >= 0.0) || !std::isfinite(settings_.length_noise))
     throw ArgumentError("EncoderSensor: the length noise must be finite and >= 0 (m)");
   if (!(period_ > 0.0) || !(settings_.velocity_cutoff > 0.0) ||
@@ -34,15 +35,18 @@ EncoderSensor::EncoderSensor(const model::RobotModel& controllers_model,
     v->setZero(m);
 }
 
-void EncoderSensor::command_applied(const VectorX& tensions) {
-  if (tensions.size() == tensions_.size()) tensions_ = tensions;
+void EncoderSensor::static_tensions(const model::PlatformPose& pose) {
+  model::compute_cable_state(model_, pose, nominal_cables_);
+  model::compute_mass_and_gravity(model_, pose, terms_);
+  distributor_.solve(nominal_cables_.wrench_matrix, -terms_.gravity_wrench, tensions_);
 }
 
-void EncoderSensor::measure_lengths(const Plant& plant) {
+void EncoderSensor::measure_lengths(const Plant& plant, const model::PlatformPose& last) {
   const VectorX& pay_out = plant.encoder_length_changes();
   if (pay_out.size() == lengths_.size()) {
     if (stiffness_.size() == lengths_.size()) {
-      // Unstretched length from the drums, stretched by the commanded tension (nominal EA).
+      static_tensions(last);
+      // Unstretched length from the drums, stretched by the static tension (nominal EA).
       for (Eigen::Index i = 0; i < lengths_.size(); ++i)
         lengths_[i] = (home_unstretched_[i] + pay_out[i]) *
                           (1.0 + std::max(tensions_[i], 0.0) / stiffness_[i]) +
@@ -76,18 +80,15 @@ void EncoderSensor::reset(double /*t0*/, const Plant& plant, control::PlatformSt
   model::compute_cable_state(plant.model(), home, true_cables_);
   true_home_lengths_ = true_cables_.lengths;
   if (stiffness_.size() == home_lengths_.size()) {
-    // Before any command the cables hold the platform's weight: the static min-norm tensions
-    // of the controllers' model there, as the plant starts.
-    tension::TensionDistributor distributor(model_);
-    model::DynamicsTerms terms;
-    model::compute_mass_and_gravity(model_, home, terms);
-    distributor.solve(nominal.wrench_matrix, -terms.gravity_wrench, tensions_);
+    // At home the cables hold the platform's weight: the static min-norm tensions of the
+    // controllers' model there, as the plant starts.
+    static_tensions(home);
     for (Eigen::Index i = 0; i < tensions_.size(); ++i)
       home_unstretched_[i] = nominal.lengths[i] / (1.0 + tensions_[i] / stiffness_[i]);
   }
   fk_failures_ = 0;
   out.pose = home;
-  measure_lengths(plant);
+  measure_lengths(plant, home);
   estimate(out);
   previous_ = out.pose;
   estimate_.setZero();
@@ -97,7 +98,7 @@ void EncoderSensor::reset(double /*t0*/, const Plant& plant, control::PlatformSt
 }
 
 void EncoderSensor::measure(double /*t*/, const Plant& plant, control::PlatformState& out) {
-  measure_lengths(plant);
+  measure_lengths(plant, out.pose);
   estimate(out);
   TwistVector difference;
   difference.head<3>() = (out.pose.position_world - previous_.position_world) / period_;

@@ -120,7 +120,6 @@ SimulationResult simulate(Loop& loop, const trajectory::Trajectory& reference,
       throw ArgumentError("simulate: controller " + std::string(controller.name()) + " returned " +
                           std::to_string(tensions.size()) + " tensions for " + std::to_string(m) +
                           " cables");
-    loop.sensor->command_applied(tensions);
 
     // Errors are of the true pose, whatever the controller measured.
     const model::PlatformPose& truth = plant.pose();

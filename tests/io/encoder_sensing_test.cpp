@@ -101,8 +101,8 @@ TEST(EncoderSensing, ClosedLoopOnEncodersTracksWithinTwiceTheLoopMeasuredByPose)
 
 TEST(EncoderSensing, StretchCompensatedEncodersOnElasticCablesTrackTheTruePose) {
   // The robot as built (elastic cables on winches, a perturbed robot): the drums pay out
-  // unstretched cable; compensated with the nominal EA and the commanded tension the FK pose
-  // stays within what the anchor errors (5 mm σ) themselves make of it.
+  // unstretched cable; compensated with the nominal EA and the static tensions of the last
+  // estimate, the FK pose stays within what the anchor errors (5 mm σ) make of it.
   std::string text = scenario_text("paper_as_built");
   const std::string pose_sensing = "sensing: {position_noise: 1.0e-5, orientation_noise: 1.0e-5}";
   const std::size_t at = text.find(pose_sensing);

@@ -12,16 +12,20 @@
 //! L_home the controllers' model length (+ length_offset) at the homing pose and Δ_i the change
 //! since then: the drum pay-out on a plant with winches, the change of the true geometric length
 //! on a rigid plant. With elastic cables the pay-out is of unstretched cable, so the sensor
-//! compensates the stretch with the nominal EA (what the controllers know) and the tension last
-//! commanded (before any command: the static tensions of the homing pose, as the plant starts):
+//! compensates the stretch with the nominal EA (what the controllers know) and the static tensions
+//! (min-norm, holding the platform's weight, the controllers' model) at the last estimated pose:
 //!
 //!   L_i = (u_home,i + Δ_i)·(1 + τ_i/EA_i),   u_home,i = L_home,i / (1 + τ_home,i/EA_i).
+//!
+//! Not the commanded tension: a measurement that depends on this period's command closes a loop
+//! through the controller's derivative term (kd·l/(EA·T) ≫ 1 on the paper's gains) and diverges.
 //!
 //! The pose is the forward kinematics of those lengths on the controllers' model, warm-started
 //! from the last estimate; the twist is the filtered backward difference of the estimated poses,
 //! exactly NoisySensor's estimator. Allocates nothing after reset().
 #include <random>
 
+#include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/forward_kinematics.hpp"
 #include "cdpr/sim/sensor.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
@@ -39,14 +43,15 @@ class EncoderSensor final : public Sensor {
 
   void reset(double t0, const Plant& plant, control::PlatformState& out) override;
   void measure(double t, const Plant& plant, control::PlatformState& out) override;
-  void command_applied(const VectorX& tensions) override;
 
   const VectorX& measured_lengths() const { return lengths_; }  //!< L, m, of the last measure
   const model::ForwardKinematicsResult& last_solve() const { return *last_; }
   long long fk_failures() const { return fk_failures_; }  //!< solves that did not converge
 
  private:
-  void measure_lengths(const Plant& plant);
+  //! L from the plant's drums (or true lengths) into lengths_; `last`: the last estimate.
+  void measure_lengths(const Plant& plant, const model::PlatformPose& last);
+  void static_tensions(const model::PlatformPose& pose);  //!< into tensions_
   void estimate(control::PlatformState& out);
 
   const model::RobotModel& model_;
@@ -56,10 +61,13 @@ class EncoderSensor final : public Sensor {
   std::normal_distribution<double> normal_{0.0, 1.0};
   model::ForwardKinematics fk_;
   VectorX stiffness_;              //!< nominal EA, N (empty: rigid)
+  tension::TensionDistributor distributor_;
+  model::CableState nominal_cables_;  //!< the controllers' model at the last estimate
+  model::DynamicsTerms terms_;
   VectorX home_lengths_;           //!< L_home, m
   VectorX home_unstretched_;       //!< u_home, m (elastic)
   VectorX true_home_lengths_;      //!< the true robot's lengths at home (rigid plant), m
-  VectorX tensions_;               //!< the last tension command, N
+  VectorX tensions_;               //!< static tensions at the last estimate, N
   VectorX lengths_;                //!< L, m
   model::CableState true_cables_;  //!< workspace for the true robot's lengths
   const model::ForwardKinematicsResult* last_ = nullptr;

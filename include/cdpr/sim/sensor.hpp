@@ -24,9 +24,6 @@ class Sensor {
   virtual void reset(double t0, const Plant& plant, control::PlatformState& out) = 0;
   //! The measurement at time t; allocates nothing after reset().
   virtual void measure(double t, const Plant& plant, control::PlatformState& out) = 0;
-  //! The tension command of this tick (N), after the controller's step: a sensor that needs it
-  //! (EncoderSensor's stretch compensation) keeps a copy. Allocates nothing.
-  virtual void command_applied(const VectorX& tensions) { (void)tensions; }
 };
 
 class ExactSensor final : public Sensor {
