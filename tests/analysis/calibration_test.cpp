@@ -114,8 +114,9 @@ TEST(Calibration, KnownPosesRecoverLengthOffsets) {
   // The written robot carries them, and they are what moved: 2 cm of offsets, not anchors.
   for (const CalibrationParameter& p : r.parameters) {
     const std::size_t i = static_cast<std::size_t>(std::stoi(p.name.substr(7)));
-    if (p.name.ends_with("length_offset"))
+    if (p.name.ends_with("length_offset")) {
       EXPECT_EQ(r.robot.cables[i].length_offset, p.estimate) << p.name;
+    }
   }
   for (int i = 0; i < 8; ++i)
     EXPECT_NEAR(r.robot.cables[static_cast<std::size_t>(i)].length_offset,

@@ -63,7 +63,9 @@ def test_calibrate_recovers_perturbed_anchors_from_a_measurements_csv(cli, tmp_p
             cable += 1
         out_lines.append(line)
     assert cable == nominal.num_cables
-    truth = cdpr.parse_robot("\n".join(out_lines) + "\n")
+    truth_path = tmp_path / "truth.yaml"
+    truth_path.write_text("\n".join(out_lines) + "\n")
+    truth = cdpr.load_robot(str(truth_path))
     rows = ["x,y,z,roll,pitch,yaw," + ",".join(f"l_{i + 1}" for i in range(truth.num_cables))]
     for _ in range(50):
         x = np.array([2.0, 0.0, 6.0, 0, 0, 0]) + np.array([1.5, 4, 4, 0.3, 0.3, 0.3]) * rng.uniform(-1, 1, 6)
