@@ -150,13 +150,23 @@ CalibrationResult calibrate(const model::RobotModel& nominal, const CalibrationM
     int failures = 0;
     for (int j = 0; j < layout.N; ++j) {
       const VectorX L = data.lengths.row(j).transpose();
-      // Warm start from the previous row (a robot's measurements come along a path); a row far
-      // from it gets its own default guess.
-      const model::ForwardKinematicsResult* r = &fk.solve(L, j == 0 ? fk.default_guess(L) : guess);
-      if (!r->converged) r = &fk.solve(L, fk.default_guess(L));
-      if (!r->converged) ++failures;
-      guess = r->pose;
-      e.poses[static_cast<std::size_t>(j)] = r->pose;
+      // From the previous row (a robot's measurements come along a path) and from the default
+      // guess: the better fit (a warm start from a far row can end in another local minimum).
+      const model::ForwardKinematicsResult& cold = fk.solve(L, fk.default_guess(L));
+      model::PlatformPose best = cold.pose;
+      double best_residual = cold.max_residual;
+      bool converged = cold.converged;
+      if (j > 0) {
+        const model::ForwardKinematicsResult& warm = fk.solve(L, guess);
+        if (warm.max_residual < best_residual) {
+          best = warm.pose;
+          best_residual = warm.max_residual;
+          converged = warm.converged;
+        }
+      }
+      if (!converged) ++failures;
+      guess = best;
+      e.poses[static_cast<std::size_t>(j)] = best;
     }
     if (failures > 0)
       result.warnings.push_back(std::to_string(failures) +

@@ -96,6 +96,14 @@ TEST(EncoderSensing, ClosedLoopOnEncodersTracksWithinTwiceTheLoopMeasuredByPose)
     EXPECT_LT(encoders.metrics.rms_translation_error, 2.0 * pose.metrics.rms_translation_error);
     EXPECT_LT(encoders.metrics.max_translation_error, 2.0 * pose.metrics.max_translation_error);
     EXPECT_LT(encoders.metrics.rms_rotation_error, 2.0 * pose.metrics.rms_rotation_error);
+    RecordProperty(controller + "_rms_translation_pose_m",
+                   format_number(pose.metrics.rms_translation_error));
+    RecordProperty(controller + "_rms_translation_encoders_m",
+                   format_number(encoders.metrics.rms_translation_error));
+    RecordProperty(controller + "_max_translation_pose_m",
+                   format_number(pose.metrics.max_translation_error));
+    RecordProperty(controller + "_max_translation_encoders_m",
+                   format_number(encoders.metrics.max_translation_error));
   }
 }
 
@@ -116,13 +124,16 @@ TEST(EncoderSensing, StretchCompensatedEncodersOnElasticCablesTrackTheTruePose) 
   MeasurementError error;
   RunOptions options;
   options.observers.push_back(&error);
-  const RunOutput pose = run_scenario(by_pose, "pid_plus");
-  const RunOutput encoders = run_scenario(by_encoders, "pid_plus", options);
+  // SMC: on this robot the scenario's PID+ and MPC diverge even when they measure the pose.
+  const RunOutput pose = run_scenario(by_pose, "smc");
+  const RunOutput encoders = run_scenario(by_encoders, "smc", options);
+  ASSERT_EQ(pose.result.status, sim::SimulationStatus::completed) << pose.result.message;
   ASSERT_EQ(encoders.result.status, sim::SimulationStatus::completed) << encoders.result.message;
   EXPECT_LT(error.translation, 5e-3);
-  RecordProperty("encoder_pose_error_m", std::to_string(error.translation));
-  RecordProperty("rms_pose", std::to_string(pose.metrics.rms_translation_error));
-  RecordProperty("rms_encoders", std::to_string(encoders.metrics.rms_translation_error));
+  RecordProperty("encoder_pose_error_m", format_number(error.translation));
+  RecordProperty("rms_translation_pose_m", format_number(pose.metrics.rms_translation_error));
+  RecordProperty("rms_translation_encoders_m",
+                 format_number(encoders.metrics.rms_translation_error));
 }
 
 }  // namespace
