@@ -168,6 +168,10 @@ sim::PlantSettings read_plant(const YAML::Node& node, const std::string& file,
   }
   if (const YAML::Node n = optional(node, "sensing"); n.IsDefined())
     s.sensing = read_sensing(n, file);
+  if (s.sensing && s.sensing->source == sim::MeasurementSource::encoders && s.cables)
+    fail(optional(optional(node, "sensing"), "source"), "plant.sensing.source",
+         "encoders (with plant.cables)",
+         "pose: encoder sensing runs on rigid plants only so far (docs/kinematics.md)", file);
   if (const YAML::Node n = optional(node, "delay_steps"); n.IsDefined())
     s.delay_steps = static_cast<int>(read_count(n, "plant.delay_steps", file, kMaxDelaySteps));
   if (const YAML::Node n = optional(node, "seed"); n.IsDefined())

@@ -47,6 +47,9 @@ RobotAsBuilt::RobotAsBuilt(const PlantSettings& settings,
     actuator_ = std::make_unique<IdealActuator>();
   }
   if (settings.sensing && settings.sensing->source == MeasurementSource::encoders) {
+    if (settings.cables)
+      throw ArgumentError(
+          "RobotAsBuilt: encoder sensing runs on rigid plants only so far (docs/kinematics.md)");
     if (!controllers_robot)
       throw ArgumentError("RobotAsBuilt: encoder sensing needs the controllers' robot");
     controllers_robot_ = controllers_robot;  // the FK's model: kept alive with the sensor

@@ -107,33 +107,20 @@ TEST(EncoderSensing, ClosedLoopOnEncodersTracksWithinTwiceTheLoopMeasuredByPose)
   }
 }
 
-TEST(EncoderSensing, StretchCompensatedEncodersOnElasticCablesTrackTheTruePose) {
-  // The robot as built (elastic cables on winches, a perturbed robot): the drums pay out
-  // unstretched cable; compensated with the nominal EA and the static tensions of the last
-  // estimate, the FK pose stays within what the anchor errors (5 mm σ) make of it.
+TEST(EncoderSensing, ElasticCablesAreRefusedUntilTheStretchedLoopIsStable) {
+  // With elastic cables the loop on stretch-compensated encoder lengths diverged within a second
+  // on paper_as_built (docs/kinematics.md): the scenario is refused, not run wrong.
   std::string text = scenario_text("paper_as_built");
   const std::string pose_sensing = "sensing: {position_noise: 1.0e-5, orientation_noise: 1.0e-5}";
   const std::size_t at = text.find(pose_sensing);
   ASSERT_NE(at, std::string::npos);
-  const std::string encoders_text = std::string(text).replace(
-      at, pose_sensing.size(), "sensing: {source: encoders, length_noise: 1.0e-5}");
-  const Scenario by_pose =
-      parse_scenario(text, "paper_as_built.yaml", test::source_dir() + "/scenarios");
-  const Scenario by_encoders = parse_scenario(encoders_text, "paper_as_built+encoders.yaml",
-                                              test::source_dir() + "/scenarios");
-  MeasurementError error;
-  RunOptions options;
-  options.observers.push_back(&error);
-  // SMC: on this robot the scenario's PID+ and MPC diverge even when they measure the pose.
-  const RunOutput pose = run_scenario(by_pose, "smc");
-  const RunOutput encoders = run_scenario(by_encoders, "smc", options);
-  ASSERT_EQ(pose.result.status, sim::SimulationStatus::completed) << pose.result.message;
-  ASSERT_EQ(encoders.result.status, sim::SimulationStatus::completed) << encoders.result.message;
-  EXPECT_LT(error.translation, 5e-3);
-  RecordProperty("encoder_pose_error_m", format_number(error.translation));
-  RecordProperty("rms_translation_pose_m", format_number(pose.metrics.rms_translation_error));
-  RecordProperty("rms_translation_encoders_m",
-                 format_number(encoders.metrics.rms_translation_error));
+  text.replace(at, pose_sensing.size(), "sensing: {source: encoders, length_noise: 1.0e-5}");
+  try {
+    parse_scenario(text, "paper_as_built+encoders.yaml", test::source_dir() + "/scenarios");
+    FAIL() << "an elastic plant with encoder sensing was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "plant.sensing.source");
+  }
 }
 
 }  // namespace
