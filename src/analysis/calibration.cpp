@@ -19,6 +19,8 @@ constexpr double kMaxDamping = 1e10;
 // A parameter is reported undetermined when it carries this share of an undetermined direction.
 constexpr double kUndeterminedShare = 0.2;
 constexpr int kGauge = 6;
+// The largest length residual (m) of a start pose from the nominal robot's FK that still counts.
+constexpr double kStartFitResidual = 0.1;
 
 const char* const kAxis[3] = {"x", "y", "z"};
 
@@ -140,23 +142,36 @@ CalibrationResult calibrate(const model::RobotModel& nominal, const CalibrationM
       e.poses[static_cast<std::size_t>(j)] =
           model::PlatformPose::from_vector(data.poses->row(j).transpose());
   } else {
-    model::ForwardKinematics fk(nominal);
+    // The nominal robot is off by what calibration is for (millimetres): its best fit counts.
+    model::ForwardKinematicsSettings fk_settings;
+    fk_settings.max_fit_residual = kStartFitResidual;
+    model::ForwardKinematics fk(nominal, fk_settings);
     model::PlatformPose guess;
     int failures = 0;
     for (int j = 0; j < layout.N; ++j) {
       const VectorX L = data.lengths.row(j).transpose();
-      // Warm start from the previous row (a robot's measurements come along a path); a row far
-      // from it gets its own default guess.
-      const model::ForwardKinematicsResult* r = &fk.solve(L, j == 0 ? fk.default_guess(L) : guess);
-      if (!r->converged) r = &fk.solve(L, fk.default_guess(L));
-      if (!r->converged) ++failures;
-      guess = r->pose;
-      e.poses[static_cast<std::size_t>(j)] = r->pose;
+      // From the previous row (a robot's measurements come along a path) and from the default
+      // guess: the better fit (a warm start from a far row can end in another local minimum).
+      const model::ForwardKinematicsResult& cold = fk.solve(L, fk.default_guess(L));
+      model::PlatformPose best = cold.pose;
+      double best_residual = cold.max_residual;
+      bool converged = cold.converged;
+      if (j > 0) {
+        const model::ForwardKinematicsResult& warm = fk.solve(L, guess);
+        if (warm.max_residual < best_residual) {
+          best = warm.pose;
+          best_residual = warm.max_residual;
+          converged = warm.converged;
+        }
+      }
+      if (!converged) ++failures;
+      guess = best;
+      e.poses[static_cast<std::size_t>(j)] = best;
     }
     if (failures > 0)
       result.warnings.push_back(std::to_string(failures) +
-                                " rows have no forward kinematics on the nominal robot; their "
-                                "poses start from the best fit found");
+                                " rows have no pose on the nominal robot within 0.1 m of their "
+                                "lengths; their poses start from the best fit found");
   }
 
   VectorX r;

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cdpr/core/error.hpp"
@@ -13,13 +15,15 @@
 #include "cdpr/io/study.hpp"
 #include "support/paths.hpp"
 #include "support/short_loops.hpp"
-#include "yaml_util.hpp"
 
 namespace cdpr::io {
 namespace {
 
 std::string scenario_text(const std::string& name) {
-  return detail::read_text_file(test::source_dir() + "/scenarios/" + name + ".yaml");
+  std::ifstream in(test::source_dir() + "/scenarios/" + name + ".yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 Scenario with_plant(const std::string& name, const std::string& plant_block) {
@@ -92,33 +96,31 @@ TEST(EncoderSensing, ClosedLoopOnEncodersTracksWithinTwiceTheLoopMeasuredByPose)
     EXPECT_LT(encoders.metrics.rms_translation_error, 2.0 * pose.metrics.rms_translation_error);
     EXPECT_LT(encoders.metrics.max_translation_error, 2.0 * pose.metrics.max_translation_error);
     EXPECT_LT(encoders.metrics.rms_rotation_error, 2.0 * pose.metrics.rms_rotation_error);
+    RecordProperty(controller + "_rms_translation_pose_m",
+                   format_number(pose.metrics.rms_translation_error));
+    RecordProperty(controller + "_rms_translation_encoders_m",
+                   format_number(encoders.metrics.rms_translation_error));
+    RecordProperty(controller + "_max_translation_pose_m",
+                   format_number(pose.metrics.max_translation_error));
+    RecordProperty(controller + "_max_translation_encoders_m",
+                   format_number(encoders.metrics.max_translation_error));
   }
 }
 
-TEST(EncoderSensing, StretchCompensatedEncodersOnElasticCablesTrackTheTruePose) {
-  // The robot as built (elastic cables on winches, a perturbed robot): the drums pay out
-  // unstretched cable; compensated with the nominal EA and the commanded tension the FK pose
-  // stays within what the anchor errors (5 mm σ) themselves make of it.
+TEST(EncoderSensing, ElasticCablesAreRefusedUntilTheStretchedLoopIsStable) {
+  // With elastic cables the loop on stretch-compensated encoder lengths diverged within a second
+  // on paper_as_built (docs/kinematics.md): the scenario is refused, not run wrong.
   std::string text = scenario_text("paper_as_built");
   const std::string pose_sensing = "sensing: {position_noise: 1.0e-5, orientation_noise: 1.0e-5}";
   const std::size_t at = text.find(pose_sensing);
   ASSERT_NE(at, std::string::npos);
-  const std::string encoders_text = std::string(text).replace(
-      at, pose_sensing.size(), "sensing: {source: encoders, length_noise: 1.0e-5}");
-  const Scenario by_pose =
-      parse_scenario(text, "paper_as_built.yaml", test::source_dir() + "/scenarios");
-  const Scenario by_encoders = parse_scenario(encoders_text, "paper_as_built+encoders.yaml",
-                                              test::source_dir() + "/scenarios");
-  MeasurementError error;
-  RunOptions options;
-  options.observers.push_back(&error);
-  const RunOutput pose = run_scenario(by_pose, "pid_plus");
-  const RunOutput encoders = run_scenario(by_encoders, "pid_plus", options);
-  ASSERT_EQ(encoders.result.status, sim::SimulationStatus::completed) << encoders.result.message;
-  EXPECT_LT(error.translation, 5e-3);
-  RecordProperty("encoder_pose_error_m", std::to_string(error.translation));
-  RecordProperty("rms_pose", std::to_string(pose.metrics.rms_translation_error));
-  RecordProperty("rms_encoders", std::to_string(encoders.metrics.rms_translation_error));
+  text.replace(at, pose_sensing.size(), "sensing: {source: encoders, length_noise: 1.0e-5}");
+  try {
+    parse_scenario(text, "paper_as_built+encoders.yaml", test::source_dir() + "/scenarios");
+    FAIL() << "an elastic plant with encoder sensing was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "plant.sensing.source");
+  }
 }
 
 }  // namespace
