@@ -91,6 +91,12 @@ if(CDPR_BUILD_APPS)
                    $<TARGET_FILE:cdpr_cli> ${CMAKE_CURRENT_SOURCE_DIR}/io/data/caspr
                    ${CMAKE_CURRENT_BINARY_DIR}/caspr_crosscheck)
   set_tests_properties(cdpr_caspr_crosscheck PROPERTIES LABELS "io;python" TIMEOUT 120)
+  # Every CSV cdpr writes is RFC 4180 (io/csv.hpp), and ladder names are unique: hostile scenario
+  # file names through `cdpr ladder`, read back with Python's csv module.
+  add_test(NAME cdpr_csv_quoting
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/csv_quoting_check.py
+                   $<TARGET_FILE:cdpr_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/csv_quoting)
+  set_tests_properties(cdpr_csv_quoting PROPERTIES LABELS "io;python" TIMEOUT 300)
 endif()
 
 # The replay page in a real browser: headless Chromium (Debian chromium) driven over the DevTools

@@ -7,6 +7,7 @@
 namespace cdpr::sim {
 struct SimulationProgress;
 struct Metrics;
+struct SimulationConfig;
 }  // namespace cdpr::sim
 
 namespace cdpr::cli {
@@ -50,6 +51,7 @@ struct LadderArgs {
   std::vector<std::string> scenarios;
   std::string out;
   std::vector<std::string> controllers;  // empty: all each scenario configures
+  std::string rungs;                     // a LadderRules YAML file; empty: the default rules
   bool quiet = false;
   bool force = false;
   bool figures = true;
@@ -83,7 +85,7 @@ bool preflight_allows_run(const io::Scenario& scenario, const std::string& scena
 
 //! Prints each sim::run_warnings line of a finished run as "cdpr: warning: FILE: CONTROLLER: …".
 void print_run_warnings(const std::string& scenario_file, const std::string& controller,
-                        const sim::Metrics& metrics, double control_period);
+                        const sim::Metrics& metrics, const sim::SimulationConfig& config);
 //! Runs `python -m MODULE DIR` with the project's python/ folder on PYTHONPATH (the figures of
 //! compare and workspace); returns its exit status (127 when python cannot be started).
 int run_python_module(const std::string& module, const std::string& dir);

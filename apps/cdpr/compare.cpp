@@ -17,15 +17,23 @@ namespace fs = std::filesystem;
 namespace {
 
 void print_summary(const std::vector<io::RunOutput>& runs) {
-  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s %12s %12s %10s %10s\n", "controller",
-               "max e [mm]", "rms e [mm]", "max rot[mrad]", "max tau [N]", "max dtau[N/s]",
-               "rms dtau", "energy [J]", "step [us]");
+  // With an elastic plant the commands are not what the cables carried: show both.
+  bool cables = false;
+  for (const io::RunOutput& r : runs) cables = cables || r.metrics.has_cable_tensions;
+  std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s", "controller", "max e [mm]", "rms e [mm]",
+               "max rot[mrad]", cables ? "max cmd [N]" : "max tau [N]");
+  if (cables) std::fprintf(stderr, " %12s", "cable tau[N]");
+  std::fprintf(stderr, " %12s %12s %10s %10s %9s %9s\n", "max dtau[N/s]", "rms dtau",
+               "energy [J]", "step [us]", "on bound", "on rate");
   for (const io::RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
-    std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f %12.0f %12.0f %10.1f %10.1f%s\n",
-                 r.controller.c_str(), 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
-                 1e3 * m.max_rotation_error, m.max_tension, m.max_tension_rate,
-                 m.max_rms_tension_rate, m.energy, m.control_time_us.median,
+    std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f", r.controller.c_str(),
+                 1e3 * m.max_translation_error, 1e3 * m.rms_translation_error,
+                 1e3 * m.max_rotation_error, m.max_tension);
+    if (cables) std::fprintf(stderr, " %12.0f", m.has_cable_tensions ? m.max_cable_tension : 0.0);
+    std::fprintf(stderr, " %12.0f %12.0f %10.1f %10.1f %9zu %9zu%s\n", m.max_tension_rate,
+                 m.max_rms_tension_rate, m.energy, m.control_time_us.median, m.bound_steps,
+                 m.rate_limited_steps,
                  r.result.status == sim::SimulationStatus::completed ? "" : "  (stopped early)");
   }
 }
@@ -45,8 +53,7 @@ int run_compare(const CompareArgs& args) {
     options.on_progress = print_progress;
   }
   options.on_run_done = [&](const io::RunOutput& run) {
-    print_run_warnings(args.scenario, run.controller, run.metrics,
-                       scenario.simulation.control_period);
+    print_run_warnings(args.scenario, run.controller, run.metrics, scenario.simulation);
   };
   options.replay = args.replay;
   const std::vector<io::RunOutput> runs = io::run_study(scenario, names, args.out, options);

@@ -18,8 +18,9 @@ void cdpr::cli::print_progress(const cdpr::sim::SimulationProgress& p) {
 }
 
 void cdpr::cli::print_run_warnings(const std::string& scenario_file, const std::string& controller,
-                                   const cdpr::sim::Metrics& metrics, double control_period) {
-  for (const std::string& line : cdpr::sim::run_warnings(metrics, control_period))
+                                   const cdpr::sim::Metrics& metrics,
+                                   const cdpr::sim::SimulationConfig& config) {
+  for (const std::string& line : cdpr::sim::run_warnings(metrics, config))
     std::fprintf(stderr, "cdpr: warning: %s: %s: %s\n", scenario_file.c_str(), controller.c_str(),
                  line.c_str());
 }
@@ -121,6 +122,8 @@ int main(int argc, char** argv) {
   cmd_ladder->add_option("--out", ladder.out, "output folder")->required();
   cmd_ladder->add_option("--controllers", ladder.controllers,
                          "subset to run (default: all configured)");
+  cmd_ladder->add_option("--rungs", ladder.rungs,
+                         "the rungs' rules (YAML, e.g. a copy of scenarios/ladder_rungs.yaml)");
   cmd_ladder->add_flag("--quiet", ladder.quiet, "no progress on stderr");
   cmd_ladder->add_flag("--force", ladder.force, "run even if the pre-flight check refuses a task");
   bool ladder_no_figures = false;

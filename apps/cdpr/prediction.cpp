@@ -43,12 +43,12 @@ int run_prediction(const PredictionArgs& args) {
   options.every = args.every;
   options.on_progress = progress_for("run");
   const io::PredictionRun run = io::run_prediction(scenario, options);
-  print_run_warnings(args.scenario, "mpc", run.run.metrics, scenario.simulation.control_period);
+  print_run_warnings(args.scenario, "mpc", run.run.metrics, scenario.simulation);
   std::unique_ptr<io::PredictionRun> sweep_run;
   if (sweep) {
     options.on_progress = progress_for("sweep");
     sweep_run = std::make_unique<io::PredictionRun>(io::run_prediction(*sweep, options));
-    print_run_warnings(args.sweep, "mpc", sweep_run->run.metrics, sweep->simulation.control_period);
+    print_run_warnings(args.sweep, "mpc", sweep_run->run.metrics, sweep->simulation);
   }
   io::write_prediction(args.out, run, sweep_run.get());
 

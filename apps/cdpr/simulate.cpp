@@ -73,8 +73,7 @@ int run_simulate(const SimulateArgs& args) {
   if (args.replay)
     io::write_replay((std::filesystem::path(args.out) / "replay.html").string(), scenario,
                      {io::replay_run(run)});
-  print_run_warnings(args.scenario, args.controller, run.metrics,
-                     scenario.simulation.control_period);
+  print_run_warnings(args.scenario, args.controller, run.metrics, scenario.simulation);
   if (run.result.status != sim::SimulationStatus::completed) {
     std::fprintf(stderr,
                  "cdpr: %s: %s stopped at t = %g s: %s (partial results in %s, marked "
@@ -85,12 +84,18 @@ int run_simulate(const SimulateArgs& args) {
   }
   if (!args.quiet) {
     const sim::Metrics& m = run.metrics;
+    // With an elastic plant the cables carry what the commands do not say: print both.
+    char cable[64] = "";
+    if (m.has_cable_tensions)
+      std::snprintf(cable, sizeof cable, ", max cable tension %.0f N", m.max_cable_tension);
     std::fprintf(stderr,
-                 "%s: max e_trans %.3f mm, rms %.3f mm, max tension %.0f N, max rate %.0f N/s, "
-                 "energy %.1f J, step %.1f us median -> %s\n",
+                 "%s: max e_trans %.3f mm, rms %.3f mm, max %s %.0f N%s, max rate %.0f N/s, "
+                 "energy %.1f J, step %.1f us median, %zu steps on a tension bound, %zu on the "
+                 "rate cap -> %s\n",
                  args.controller.c_str(), 1e3 * m.max_translation_error,
-                 1e3 * m.rms_translation_error, m.max_tension, m.max_tension_rate, m.energy,
-                 m.control_time_us.median, args.out.c_str());
+                 1e3 * m.rms_translation_error, m.has_cable_tensions ? "command" : "tension",
+                 m.max_tension, cable, m.max_tension_rate, m.energy, m.control_time_us.median,
+                 m.bound_steps, m.rate_limited_steps, args.out.c_str());
   }
   return kExitOk;
 }

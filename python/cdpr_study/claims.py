@@ -341,13 +341,19 @@ def evaluate_claims(study, responses):
     return claims
 
 
+#: Claims that hold a controller against the limits the scenario itself sets (its τmax, its rate
+#: cap), not against the other controllers or the paper's robot: they apply to any robot.
+ROBOT_INDEPENDENT_CLAIMS = (3, 4)
+
+
 def grade_only_the_papers_setup(study, claims):
-    """On a scenario that is not the paper's setup the verdicts would mean nothing ("2 of 7 hold"
-    on another robot): every applicable claim becomes NOT_GRADED, its measured text stays."""
+    """On a scenario that is not the paper's setup a ranking of the controllers would mean nothing
+    ("2 of 7 hold" on another robot): every applicable claim that compares controllers becomes
+    NOT_GRADED, its measured text stays; the claims of ROBOT_INDEPENDENT_CLAIMS stay graded."""
     differences = paper_setup_differences(study.scenario, study.controllers)
     if differences:
         for claim in claims:
-            if claim.verdict != NOT_APPLICABLE:
+            if claim.verdict != NOT_APPLICABLE and claim.number not in ROBOT_INDEPENDENT_CLAIMS:
                 claim.verdict = NOT_GRADED
     return differences
 

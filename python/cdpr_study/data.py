@@ -93,10 +93,18 @@ class Run:
     complete: bool
     status: str
     stop_time: float
+    #: With an elastic plant: N samples x m tensions the cables really carried at the platform (the
+    #: timeseries' cable_tension_i columns), else None. Figures show these, not the commands.
+    cable_tensions: object = None
 
     @property
     def time(self):
         return self.columns["t"]
+
+    @property
+    def shown_tensions(self):
+        """The cables' own tensions when the run has them, else the commands."""
+        return self.cable_tensions if self.cable_tensions is not None else self.tensions
 
 
 @dataclass
@@ -291,6 +299,12 @@ def load_timeseries(path, num_cables):
     extra_tension = f"tension_{num_cables + 1}"
     if extra_tension in header:
         raise StudyInputError(path, f"line 1: column '{extra_tension}' but scenario.json says num_cables = {num_cables}")
+    # An elastic plant adds the tension each cable really carries (cable_tension_i).
+    cable_names = [f"cable_tension_{i}" for i in range(1, num_cables + 1)]
+    if all(name in header for name in cable_names):
+        for name in cable_names:
+            index[name] = header.index(name)
+        wanted += cable_names
     values = {name: [] for name in wanted}
     for line_number, row in enumerate(reader, start=2):
         if not row or not any(cell.strip() for cell in row):
@@ -307,6 +321,14 @@ def load_timeseries(path, num_cables):
         raise StudyInputError(path, "column 't': times must be finite and strictly increasing")
     tensions = np.column_stack([columns[f"tension_{i}"] for i in range(1, num_cables + 1)])
     return columns, tensions
+
+
+def cable_tensions_of(columns, num_cables):
+    """N x m cable tensions from load_timeseries' columns, or None without an elastic plant."""
+    names = [f"cable_tension_{i}" for i in range(1, num_cables + 1)]
+    if not all(name in columns for name in names):
+        return None
+    return np.column_stack([columns[name] for name in names])
 
 
 def load_run(directory, controller, metrics_row, num_cables):
@@ -335,6 +357,7 @@ def load_run(directory, controller, metrics_row, num_cables):
         complete=complete,
         status=status,
         stop_time=stop_time,
+        cable_tensions=cable_tensions_of(columns, num_cables),
     )
 
 

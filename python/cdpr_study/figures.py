@@ -299,7 +299,9 @@ def _padded(lo, hi, fraction=0.08, minimum=1e-6):
 def figure_tensions(study, staging):
     """Fig. 5: one row per controller, the m cable tensions [kN] around the disturbance. Left: the
     tensions on an axis fitted to them (τmin/τmax drawn when in view, else named in the corner), so
-    a 0.3 kN move reads on a 14 kN robot; right: each cable's change since the disturbance starts."""
+    a 0.3 kN move reads on a 14 kN robot; right: each cable's change since the disturbance starts.
+    With an elastic plant these are the tensions the cables carried (cable_tension_i), not the
+    commands: the two differ, and the cables are what can break."""
     s = study.scenario
     order = study.controllers
     lo, hi = tension_window(study)
@@ -321,9 +323,10 @@ def figure_tensions(study, staging):
             run = study.runs[name]
             colour = controller_colour(name, order)
             mask = (run.time >= lo) & (run.time <= hi)
-            window = run.tensions[mask] * 1e-3
+            shown = run.shown_tensions
+            window = shown[mask] * 1e-3
             finite = window[np.isfinite(window)]
-            reference = run.tensions[_reference_index(run, t_ref)] * 1e-3
+            reference = shown[_reference_index(run, t_ref)] * 1e-3
             change = window - reference
             finite_change = change[np.isfinite(change)]
             for col, (values, data) in enumerate(((window, finite), (change, finite_change))):
@@ -338,6 +341,9 @@ def figure_tensions(study, staging):
                         label=f"cable {cable + 1}",
                     )
                 axis.set_xlim(lo, hi)
+                letter = "abcdefghij"[index % 10]
+                if col == 0:  # before any early exit: a run that stopped early keeps its name
+                    axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
                 if not np.any(mask):
                     axis.text(0.5, 0.5, "no samples in this window (run stopped earlier)", transform=axis.transAxes, ha="center")
                     continue
@@ -352,9 +358,7 @@ def figure_tensions(study, staging):
                     if off_view:  # in the title's line, where it cannot hide a tension
                         axis.set_title("off this scale: " + ", ".join(off_view), loc="right", fontsize=8.5,
                                        color=LIMIT_COLOUR)
-                    axis.set_ylabel("tension τ [kN]")
-                    letter = "abcdefghij"[index % 10]
-                    axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
+                    axis.set_ylabel("cable tension [kN]" if run.cable_tensions is not None else "tension τ [kN]")
                 else:
                     axis.axhline(0.0, color="#555555", lw=0.8)
                     axis.set_ylabel(f"τ − τ(t = {sig(t_ref, 3)} s) [kN]")
@@ -376,8 +380,10 @@ def figure_tensions(study, staging):
             handles.append(Patch(color=DISTURBANCE_COLOUR, alpha=0.45, lw=0))
             labels.append("disturbance")
         figure.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.97), frameon=False)
+        measured = any(study.runs[n].cable_tensions is not None for n in order)
+        what = "Tensions the cables carried (elastic plant)" if measured else "Cable tensions"
         figure.suptitle(
-            f"Cable tensions around the disturbance, scenario {s.name} "
+            f"{what} around the disturbance, scenario {s.name} "
             f"(τmin = {sig(tau_min, 3)} kN, τmax = {sig(tau_max, 3)} kN; each axis fitted to its data)",
             fontsize=12,
         )

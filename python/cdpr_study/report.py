@@ -54,6 +54,78 @@ def _saturation_warnings(study):
     return lines
 
 
+def _count(run, key):
+    value = run.metrics_json.get(key)
+    return value if isinstance(value, int) and not isinstance(value, bool) else None
+
+
+def _limit_steps_text(run, key):
+    """"N of M steps (p %)" for a count of metrics.json (bound_steps, rate_limited_steps, ...)."""
+    steps, samples = _count(run, key), _count(run, "samples")
+    if steps is None or samples is None:
+        return "–"
+    share = steps / samples if samples else 0.0
+    flag = "⚠ " if samples and share >= SATURATED_SHARE_WARNING else ""
+    return f"{flag}{steps} of {samples} steps ({share * 100:.1f} %)"
+
+
+def _cable_tension_text(study, run):
+    """The largest tension a cable really carried (elastic plant), flagged beyond τmax."""
+    value = run.metrics_json.get("max_cable_tension")
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return "–"
+    tau_max = study.scenario.tension_max_all
+    flag = "⚠ " if value > tau_max else ""
+    return f"{flag}{sig(value, 4)} N" + (f" (τmax {sig(tau_max, 4)} N)" if value > tau_max else "")
+
+
+def _limit_warnings(study):
+    lines = []
+    tau_max = study.scenario.tension_max_all
+    for name in study.controllers:
+        run = study.runs[name]
+        label = controller_label(name)
+        samples = _count(run, "samples")
+        for key, what in (
+            ("bound_steps", "sat on a tension bound (τmin or τmax)"),
+            ("rate_limited_steps", "changed at its tension-rate cap"),
+        ):
+            steps = _count(run, key)
+            if steps is not None and samples and steps / samples >= SATURATED_SHARE_WARNING:
+                lines.append(f"**{label} {what}** in {_limit_steps_text(run, key)[2:]} (`{key}` in metrics.json).")
+        cable = run.metrics_json.get("max_cable_tension")
+        if isinstance(cable, (int, float)) and not isinstance(cable, bool) and cable > tau_max:
+            lines.append(
+                f"**{label}: the cables carried more than τmax**: max_cable_tension {sig(cable, 4)} N against "
+                f"τmax {sig(tau_max, 4)} N, while its commands stayed within the limits (elastic plant)."
+            )
+    return lines
+
+
+def _measured_section(study):
+    """What the run measured, first, when the scenario is not the paper's setup."""
+    lines = ["## What this run measured", ""]
+    rows = []
+    for name in study.controllers:
+        run = study.runs[name]
+        rows.append(
+            [
+                controller_label(name),
+                "completed" if run.complete else f"⚠ {run.status} at {sig(run.stop_time)} s",
+                sig(run.metrics["max_translation_error"] * 1e3) if "max_translation_error" in run.metrics else "–",
+                sig(run.metrics["rms_translation_error"] * 1e3) if "rms_translation_error" in run.metrics else "–",
+                sig(run.metrics["max_rotation_error"] * 1e3) if "max_rotation_error" in run.metrics else "–",
+                _limit_steps_text(run, "bound_steps"),
+                _limit_steps_text(run, "rate_limited_steps"),
+                _cable_tension_text(study, run),
+            ]
+        )
+    header = ["controller", "run", "max e_trans [mm]", "RMS e_trans [mm]", "max e_rot [mrad]", "on a tension bound",
+              "on the rate cap", "max cable tension"]
+    lines.append(_table(header, rows))
+    return lines + [""]
+
+
 def _missing_response_reason(study, name):
     """Why a run has no disturbance response: it stopped first, or the disturbance comes after its end."""
     run = study.runs[name]
@@ -214,6 +286,12 @@ def _metrics_section(study):
         )
     rows.append(status_row)
     rows.append(["saturated steps"] + [_saturation_text(study.runs[name]) for name in order])
+    rows.append(["steps on a tension bound (bound_steps)"] + [_limit_steps_text(study.runs[n], "bound_steps") for n in order])
+    rows.append(
+        ["steps on the rate cap (rate_limited_steps)"] + [_limit_steps_text(study.runs[n], "rate_limited_steps") for n in order]
+    )
+    if any("max_cable_tension" in study.runs[n].metrics_json for n in order):
+        rows.append(["max_cable_tension (elastic plant) [N]"] + [_cable_tension_text(study, study.runs[n]) for n in order])
     for column in study.metrics_columns:
         si, display, factor, description = metric_units(column)
         first = f"{column} [{si}]" if si else column
@@ -255,7 +333,10 @@ def _figures_section(study):
         (
             "fig5_tensions",
             "Fig. 5 — cable tensions",
-            f"The {s.num_cables} cable tensions [kN] of each controller {window}: left on an axis fitted to them "
+            f"The {s.num_cables} cable tensions [kN] of each controller {window}"
+            + (" (the tensions the elastic cables carried, not the commands)"
+               if any(study.runs[n].cable_tensions is not None for n in study.controllers) else "")
+            + ": left on an axis fitted to them "
             "(τmin and τmax dashed when in view, otherwise named in the corner), right each cable's change since the "
             "disturbance starts.",
         ),
@@ -328,9 +409,11 @@ def _claims_section(study, claims):
     lines = ["## The paper's claims", ""]
     if differences:
         lines += [
-            "This is not the paper's setup (" + "; ".join(differences) + "), so the paper's claims are **not graded**: "
-            "they are statements about its 1000 kg robot with its gains. The table only describes what cdpr measured "
-            "here, claim by claim.",
+            "This is not the paper's setup (" + "; ".join(differences) + "), so the paper's claims that rank the "
+            "controllers are **not graded**: they are statements about its 1000 kg robot with its gains. Claims "
+            + ", ".join(str(n) for n in claim_rules.ROBOT_INDEPENDENT_CLAIMS)
+            + " hold a controller against this scenario's own limits (τmax, the rate cap) and are graded. The table "
+            "describes what cdpr measured here, claim by claim.",
             "",
         ]
     else:
@@ -345,8 +428,10 @@ def _claims_section(study, claims):
     lines.append(_table(["#", "claim of the paper", "measured by cdpr", "verdict"], rows))
     counts = {v: sum(c.verdict == v for c in claims) for v in VERDICT_MARKUP}
     if differences:
-        summary = "Summary: not graded (not the paper's setup)" + (
-            f"; {counts[claim_rules.NOT_APPLICABLE]} of {len(claims)} not applicable." if counts[claim_rules.NOT_APPLICABLE] else "."
+        summary = (
+            f"Summary: {counts[claim_rules.NOT_GRADED]} of {len(claims)} not graded (not the paper's setup); of the "
+            f"others {counts[claim_rules.HOLDS]} hold, {counts[claim_rules.FAILS]} do not hold, "
+            f"{counts[claim_rules.NOT_APPLICABLE]} not applicable."
         )
     else:
         summary = (
@@ -368,7 +453,7 @@ def render_report(study, responses, claims, warnings):
         "",
     ]
     incomplete = [n for n in study.controllers if not study.runs[n].complete]
-    warnings = _saturation_warnings(study) + list(warnings)
+    warnings = _saturation_warnings(study) + _limit_warnings(study) + list(warnings)
     if incomplete or warnings:
         lines += ["## ⚠ Warnings", ""]
         for name in incomplete:
@@ -379,6 +464,8 @@ def render_report(study, responses, claims, warnings):
             )
         lines += [f"- {w}" for w in warnings]
         lines.append("")
+    if claim_rules.paper_setup_differences(s, study.controllers):
+        lines += _measured_section(study)  # another robot: what it measured comes first
     lines += _scenario_section(study) + [""]
     lines += _metrics_section(study) + [""]
     lines += _figures_section(study)

@@ -4,6 +4,7 @@
 #include <ctime>
 #include <exception>
 
+#include "cdpr/io/csv.hpp"
 #include "cdpr/io/scenario_file.hpp"
 
 namespace cdpr::campaign {
@@ -15,20 +16,8 @@ constexpr const char* kMetricColumns[] = {
     "rms_rotation_error",    "max_tension",           "min_tension",
     "max_tension_rate",      "max_rms_tension_rate",  "energy"};
 
-// RFC 4180 quoting, only when needed (paths and numbers never need it).
-std::string csv_cell(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char ch : text) {
-    if (ch == '\n' || ch == '\r') {
-      out += ' ';
-      continue;
-    }
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
-}
+// RFC 4180 (io/csv.hpp), on one line: the results store reads runs.csv a line per row.
+std::string csv_cell(const std::string& text) { return io::csv_field_one_line(text); }
 
 double thread_cpu_seconds() {
   timespec ts{};
@@ -43,11 +32,13 @@ std::string runs_csv_header(const io::Campaign& campaign) {
   for (const io::VaryRule& r : campaign.vary) h += "," + csv_cell(r.path);
   for (const char* m : kMetricColumns) h += std::string(",") + m;
   h += ",status,max_cable_tension,min_cable_tension,stop_time,message";
+  // Appended after the first columns of the contract, so that readers by position still work.
+  h += ",bound_steps,rate_limited_steps";
   return h;
 }
 
 std::size_t runs_csv_fields(const io::Campaign& campaign) {
-  return 3 + campaign.vary.size() + std::size(kMetricColumns) + 5;
+  return 3 + campaign.vary.size() + std::size(kMetricColumns) + 5 + 2;
 }
 
 RunResult execute_run(const io::Campaign& campaign, std::size_t run, io::RunOutput* output) {
@@ -78,12 +69,13 @@ RunResult execute_run(const io::Campaign& campaign, std::size_t run, io::RunOutp
     else
       row += ",,";
     row += "," + io::shortest_number(out.result.stop_time) + "," + csv_cell(out.result.message);
+    row += "," + std::to_string(m.bound_steps) + "," + std::to_string(m.rate_limited_steps);
     result.failed = out.result.status != sim::SimulationStatus::completed;
     if (output) *output = std::move(out);
   } catch (const std::exception& e) {
     // A run that cannot be built or run is a row of its own, not the end of the campaign.
     for (std::size_t i = 0; i < std::size(kMetricColumns); ++i) row += ",";
-    row += ",error,,,," + csv_cell(e.what());
+    row += ",error,,,," + csv_cell(e.what()) + ",,";
     result.failed = true;
   }
   result.row = std::move(row);

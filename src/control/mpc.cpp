@@ -414,6 +414,7 @@ void MpcController::step(double t, const PlatformState& state,
 }
 
 double MpcController::control_period() const { return impl_->dt; }
+double MpcController::max_tension_rate() const { return impl_->settings.max_tension_rate; }
 const qp::Problem& MpcController::last_problem() const { return impl_->problem; }
 const qp::Result& MpcController::last_result() const { return impl_->result; }
 const VectorX& MpcController::last_tensions() const { return impl_->applied; }

@@ -9,6 +9,35 @@
 
 namespace cdpr::control {
 
+double round_to_one_digit(double value) {
+  if (!(value > 0.0) || !std::isfinite(value)) return value;
+  const int exponent = static_cast<int>(std::floor(std::log10(value)));
+  // Scale by an exact power of ten on the side that keeps it an integer: 10^-e for e < 0.
+  if (exponent >= 0) {
+    const double unit = std::pow(10.0, exponent);
+    return std::round(value / unit) * unit;
+  }
+  const double inverse = std::pow(10.0, -exponent);
+  return std::round(value * inverse) / inverse;
+}
+
+MpcObserverSettings observer_settings_for(const model::RobotModel& model) {
+  MpcObserverSettings s;
+  const double weight = model.mass() * model.gravity();
+  // A robot without gravity still needs a scale: its mass times 1 m/s² then.
+  const double force_scale = weight > 0.0 ? weight : model.mass();
+  const Matrix3X& attachments = model.attachments_platform();
+  const double lever = attachments.cols() > 0 ? attachments.colwise().norm().maxCoeff() : 1.0;
+  const double moment_scale = force_scale * (lever > 0.0 ? lever : 1.0);
+  // A constant model error of the mass (the usual one) is a fraction of the weight; the filter
+  // follows a change of 20 % of it in about 1 s and starts unsure by 1 % of it.
+  s.force_rate = round_to_one_digit(0.2 * force_scale);
+  s.moment_rate = round_to_one_digit(0.2 * moment_scale);
+  s.initial_force_sigma = round_to_one_digit(0.01 * force_scale);
+  s.initial_moment_sigma = round_to_one_digit(0.01 * moment_scale);
+  return s;
+}
+
 void MpcObserverSettings::validate() const {
   const auto check = [](double value, const char* name, bool strict, const char* unit) {
     if (!std::isfinite(value) || value < 0.0 || (strict && value == 0.0))

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/csv.hpp"
 #include "number_text.hpp"
 
 namespace cdpr::io {
@@ -59,10 +60,10 @@ std::string timeseries_csv(const sim::Record& record) {
     for (int i = 0; i < m; ++i) out += ',', detail::append_shortest(out, record.tensions[k][i]);
     const control::ControlDiagnostics& d = record.diagnostics[k];
     out += ',';
-    out += tension::to_string(d.tension_case);
+    append_csv_field(out, tension::to_string(d.tension_case));
     out += ',', detail::append_shortest(out, d.wrench_error_norm);
     out += ',';
-    out += qp::to_string(d.qp_status);
+    append_csv_field(out, qp::to_string(d.qp_status));
     out += ',' + std::to_string(d.qp_iterations);
     out += ',', detail::append_shortest(out, d.kkt_residual);
     out += d.clipped ? ",1" : ",0";
@@ -100,6 +101,15 @@ std::string metrics_json(const sim::Metrics& m, const sim::SimulationResult& res
   j["tension_fallback_steps"] = m.saturation.tension_fallback;
   j["clipped_steps"] = m.saturation.clipped;
   j["saturated_steps"] = m.saturation.saturated;
+  // Steps on the tension bounds or on the rate cap, whatever the controller did to get there (an
+  // MPC plans onto its QP's bounds without falling back or clipping): docs/interfaces.md, Part 3.
+  j["bound_steps"] = m.bound_steps;
+  j["rate_limited_steps"] = m.rate_limited_steps;
+  j["tension_max_steps"] = m.tension_max_steps;
+  if (m.has_cable_tensions) {
+    j["cable_over_max_steps"] = m.cable_over_max_steps;
+    j["slack_cable_steps"] = m.slack_cable_steps;
+  }
   j["status"] = std::string(sim::to_string(result.status));
   j["complete"] = result.status == sim::SimulationStatus::completed;
   j["stop_time"] = result.stop_time;

@@ -221,7 +221,8 @@ control::SlidingModeGains read_smc(const YAML::Node& node, const std::string& fi
 // The optional offset_free / estimator / kalman keys (docs/interfaces.md "MPC options").
 // offset_free needs d̂, so it implies estimator: kalman unless the file says otherwise (then it is
 // an error).
-void read_mpc_estimator(const YAML::Node& node, const std::string& file, control::MpcSettings& s) {
+void read_mpc_estimator(const YAML::Node& node, const std::string& file,
+                        const model::RobotModel& robot, control::MpcSettings& s) {
   const std::string path = "controllers.mpc";
   const YAML::Node offset_free = optional(node, "offset_free");
   if (offset_free.IsDefined())
@@ -244,6 +245,8 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   } else if (s.offset_free) {
     s.estimator = control::MpcEstimator::kalman;
   }
+  // What the file does not set is scaled to the robot (docs/gains.md, "Kalman filter defaults").
+  s.observer = control::observer_settings_for(robot);
   const YAML::Node kalman = optional(node, "kalman");
   if (!kalman.IsDefined()) return;
   const std::string kpath = child_path(path, "kalman");
@@ -271,7 +274,9 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   read("initial_moment_sigma", o.initial_moment_sigma, true, "N*m");
 }
 
-control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
+control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file,
+                              const model::RobotModel& robot) {
+  const long long cables = robot.num_cables();
   const std::string path = "controllers.mpc";
   check_keys(
       node,
@@ -332,7 +337,7 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
   if (const YAML::Node rate = optional(node, "weight_tension_rate"); rate.IsDefined())
     s.weight_tension_rate = read_number_at_least(rate, child_path(path, "weight_tension_rate"),
                                                  file, 0.0, false, "1/N^2, on tension changes");
-  read_mpc_estimator(node, file, s);
+  read_mpc_estimator(node, file, robot, s);
   return s;
 }
 
@@ -377,8 +382,6 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
     sc.simulation.disturbances = read_disturbances(d, file);
     check_disturbances_within_run(d, sc.simulation.disturbances, run_end, file);
   }
-  if (const YAML::Node d = optional(root, "divergence"); d.IsDefined())
-    read_divergence(d, sc.simulation, file);
 
   if (const YAML::Node t = optional(root, "tension_distribution"); t.IsDefined()) {
     check_keys(t, {"wrench_weights"}, "tension_distribution", file);
@@ -390,6 +393,11 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
 
   // Loaded before the controllers: the PID+ gains need the number of cables m.
   sc.robot = std::make_shared<const model::RobotModel>(load_robot(sc.robot_path));
+  // The guard's default is scaled to the robot's frame (sim::default_divergence_translation);
+  // the file's values win.
+  sc.simulation.divergence_translation = sim::default_divergence_translation(*sc.robot);
+  if (const YAML::Node d = optional(root, "divergence"); d.IsDefined())
+    read_divergence(d, sc.simulation, file);
   if (const YAML::Node p = optional(root, "plant"); p.IsDefined())
     sc.plant = read_plant(p, file, base_dir, *sc.robot, sc.plant_robot_path);
 
@@ -399,7 +407,7 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
       read_pid_plus(n, file, *sc.robot, sc.trajectory.start, sc.simulation.control_period, sc);
     if (const YAML::Node n = optional(c, "smc"); n.IsDefined()) sc.smc = read_smc(n, file);
     if (const YAML::Node n = optional(c, "mpc"); n.IsDefined())
-      sc.mpc = read_mpc(n, file, sc.robot->num_cables());
+      sc.mpc = read_mpc(n, file, *sc.robot);
   }
   return sc;
 }

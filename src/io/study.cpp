@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/csv.hpp"
 #include "cdpr/io/replay.hpp"
 #include "cdpr/io/results.hpp"
 #include "cdpr/sim/robot_as_built.hpp"
@@ -31,7 +32,8 @@ RunOutput run_scenario(const Scenario& scenario, const std::string& controller_n
     out.result = sim::simulate(*scenario.robot, reference, *controller, config, observers);
     out.plant_substeps = config.substeps;
   }
-  out.metrics = sim::compute_metrics(out.result.record, config.control_period);
+  out.metrics = sim::compute_metrics(out.result.record, config.control_period,
+                                     sim::command_limits(*scenario.robot, *controller));
   return out;
 }
 
@@ -53,7 +55,7 @@ std::string metrics_csv(const std::vector<RunOutput>& runs) {
       "control_time_median_us,control_time_p99_us,control_time_max_us,stop_time\n";
   for (const RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
-    out += r.controller;
+    append_csv_field(out, r.controller);
     for (double v : {m.max_translation_error, m.rms_translation_error, m.max_rotation_error,
                      m.rms_rotation_error, m.max_tension, m.min_tension, m.max_tension_rate,
                      m.max_rms_tension_rate, m.energy, m.control_time_us.median,

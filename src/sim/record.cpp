@@ -51,7 +51,52 @@ void add_cable_tension_extremes(const Record& record, Metrics& metrics) {
   }
 }
 
+// Steps where some cable pulled beyond its τmax (the command stayed within it: the elastic cable
+// did not), and steps where some cable went slack.
+void add_cable_tension_limits(const Record& record, const CommandLimits& limits,
+                              Metrics& metrics) {
+  if (!record.has_cable_tensions) return;
+  const bool have_max = limits.tension_max.size() == record.num_cables;
+  for (const VectorX& t : record.cable_tensions) {
+    metrics.slack_cable_steps += t.size() > 0 && t.minCoeff() <= 0.0;
+    if (have_max && t.size() == limits.tension_max.size())
+      metrics.cable_over_max_steps += (t.array() > limits.tension_max.array()).any();
+  }
+}
+
+void count_steps_on_limits(const Record& record, double control_period,
+                           const CommandLimits& limits, Metrics& metrics) {
+  const std::size_t n = record.size();
+  const Eigen::Index m = record.tensions.front().size();
+  metrics.has_rate_cap = limits.max_tension_rate > 0.0;
+  if (limits.tension_min.size() == m && limits.tension_max.size() == m) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const VectorX& tau = record.tensions[k];
+      bool on_min = false, on_max = false;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double band = kOnLimitTolerance * std::abs(limits.tension_max[i]);
+        on_min = on_min || tau[i] <= limits.tension_min[i] + band;
+        on_max = on_max || tau[i] >= limits.tension_max[i] - band;
+      }
+      metrics.bound_steps += on_min || on_max;
+      metrics.tension_max_steps += on_max;
+    }
+  }
+  if (metrics.has_rate_cap) {
+    const double cap = limits.max_tension_rate * control_period;  // N per step
+    const double at_cap = cap - kOnLimitTolerance * cap;
+    for (std::size_t k = 1; k < n; ++k)
+      metrics.rate_limited_steps +=
+          ((record.tensions[k] - record.tensions[k - 1]).cwiseAbs().array() >= at_cap).any();
+  }
+}
+
 }  // namespace
+
+CommandLimits command_limits(const model::RobotModel& model,
+                             const control::Controller& controller) {
+  return {model.tension_min(), model.tension_max(), controller.max_tension_rate()};
+}
 
 TimeStatistics time_statistics(std::vector<double> samples_us) {
   TimeStatistics stats;
@@ -87,7 +132,8 @@ SaturationCounts count_saturation(const std::vector<control::ControlDiagnostics>
 
 }  // namespace
 
-Metrics compute_metrics(const Record& record, double control_period) {
+Metrics compute_metrics(const Record& record, double control_period,
+                        const CommandLimits& limits) {
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     throw ArgumentError("compute_metrics: control_period must be positive, got " +
                         format_number(control_period));
@@ -138,6 +184,8 @@ Metrics compute_metrics(const Record& record, double control_period) {
   metrics.control_time_us = time_statistics(record.control_time_us);
   metrics.saturation = count_saturation(record.diagnostics);
   add_cable_tension_extremes(record, metrics);
+  count_steps_on_limits(record, control_period, limits, metrics);
+  add_cable_tension_limits(record, limits, metrics);
   return metrics;
 }
 

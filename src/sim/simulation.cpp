@@ -1,5 +1,6 @@
 #include "cdpr/sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -19,6 +20,13 @@ std::string_view to_string(SimulationStatus status) {
       return "diverged";
   }
   return "unknown";
+}
+
+double default_divergence_translation(const model::RobotModel& model) {
+  const Matrix3X& anchors = model.anchors_world();
+  if (anchors.cols() == 0) return 1.0;
+  const double frame_size = (anchors.rowwise().maxCoeff() - anchors.rowwise().minCoeff()).norm();
+  return std::min(1.0, 0.1 * frame_size);
 }
 
 namespace {

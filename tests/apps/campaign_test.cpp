@@ -86,8 +86,18 @@ TEST(CliCampaign, JobsOneGivesEveryRunOnceWithItsStatus) {
   ASSERT_EQ(ref.by_run.size(), 12u);
   EXPECT_EQ(ref.by_run.rbegin()->first, 11);
   EXPECT_EQ(ref.header.rfind("run,controller,sample,trajectory.max_velocity,", 0), 0u);
-  for (const auto& [run, row] : ref.by_run)
+  // The steps on the limits, appended after the first columns (which keep their order).
+  const std::string tail = ",status,max_cable_tension,min_cable_tension,stop_time,message,"
+                           "bound_steps,rate_limited_steps";
+  ASSERT_GE(ref.header.size(), tail.size());
+  EXPECT_EQ(ref.header.substr(ref.header.size() - tail.size()), tail) << ref.header;
+  for (const auto& [run, row] : ref.by_run) {
     EXPECT_NE(row.find(",completed,"), std::string::npos) << row;
+    // The last two fields are counts (an MPC row: its rate column counts against its cap).
+    const std::size_t last = row.rfind(','), before = row.rfind(',', last - 1);
+    EXPECT_EQ(row.find_first_not_of("0123456789", before + 1), last) << row;
+    EXPECT_EQ(row.find_first_not_of("0123456789", last + 1), std::string::npos) << row;
+  }
 }
 
 TEST(CliCampaign, JobsTwoGivesTheSameRows) {

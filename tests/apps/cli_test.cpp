@@ -94,6 +94,45 @@ Table read_table(const fs::path& path) {
   return table;
 }
 
+TEST(CliSimulate, StepsOnTheBoundsAndTheRateCapAreCountedAndWarned) {
+  // The shipped strong gust: the MPC sits on 14 kN and on its 800 kN/s cap, with no fallback
+  // and no clipping ("0 saturated" was all metrics.json said). Counted again here from the
+  // time series' commands (shortest round-trip numbers: the same doubles).
+  const fs::path out = temp_dir("limits");
+  const Output o = run("simulate '" + cdpr::test::source_dir() +
+                       "/scenarios/paper_disturbance_strong.yaml' --controller mpc --out '" +
+                       out.string() + "' --no-replay --quiet");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto m = nlohmann::json::parse(slurp(out / "metrics.json"));
+  const Table t = read_table(out / "timeseries.csv");
+  const double tau_min = 100.0, tau_max = 14000.0, cap = 8.0e5 * 1e-3;
+  std::size_t bound = 0, on_max = 0, rate = 0;
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    bool low = false, high = false, capped = false;
+    for (int i = 1; i <= 8; ++i) {
+      const double tau = t.rows[k][t.column("tension_" + std::to_string(i))];
+      low = low || tau <= tau_min + 1e-9 * tau_max;
+      high = high || tau >= tau_max - 1e-9 * tau_max;
+      if (k > 0) {
+        const double before = t.rows[k - 1][t.column("tension_" + std::to_string(i))];
+        capped = capped || std::abs(tau - before) >= cap * (1.0 - 1e-9);
+      }
+    }
+    bound += low || high;
+    on_max += high;
+    rate += capped;
+  }
+  EXPECT_EQ(m["bound_steps"].get<std::size_t>(), bound);
+  EXPECT_EQ(m["tension_max_steps"].get<std::size_t>(), on_max);
+  EXPECT_EQ(m["rate_limited_steps"].get<std::size_t>(), rate);
+  EXPECT_GT(on_max, t.rows.size() / 100);  // 9 % of the run on τmax
+  EXPECT_GT(rate, 0u);
+  EXPECT_EQ(m["saturated_steps"].get<std::size_t>(), 0u);
+  EXPECT_NE(o.err.find("cdpr: warning: "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("sat on tau_max in " + std::to_string(on_max) + " of "), std::string::npos)
+      << o.err;
+}
+
 TEST(CliInspect, PrintsTheContractJsonAndStaticTensionsHold) {
   const Output o = run("inspect '" + cdpr::test::example_robot() + "' --pose 2 -1 4 0 0 0");
   ASSERT_EQ(o.status, 0) << o.err;

@@ -531,8 +531,14 @@ class UserFacingReportTest(StudyTestBase):
         report = self.run_ok(self.root)
         rows = claim_rows(report)
         self.assertEqual(len(rows), 7)
-        self.assertEqual({verdict for _, verdict in rows.values()}, {"not graded"})
+        # The rankings of the controllers are the paper robot's; claims 3 and 4 hold a controller
+        # against this scenario's own τmax and rate cap, and are graded on any robot.
+        self.assertEqual({rows[n][1] for n in (1, 2, 5, 6, 7)}, {"not graded"})
+        for n in (3, 4):
+            self.assertIn(rows[n][1], {"holds", "does not hold"})
         self.assertIn("mass 91 kg where the paper's is 1000 kg", report)
+        # What the run measured leads the report, before the scenario and the claims.
+        self.assertLess(report.index("## What this run measured"), report.index("## Scenario"))
         self.assertNotIn("claims hold", report)
         # The measured numbers are still described.
         self.assertIn("max_translation_error", rows[1][0])
@@ -546,7 +552,8 @@ class UserFacingReportTest(StudyTestBase):
         }
         write_study(self.root, holds_case(), scenario_overrides={"controllers": controllers})
         report = self.run_ok(self.root)
-        self.assertEqual({verdict for _, verdict in claim_rows(report).values()}, {"not graded"})
+        rows = claim_rows(report)
+        self.assertEqual({rows[n][1] for n in (1, 2, 5, 6, 7)}, {"not graded"})
         self.assertIn("MPC gains (offset_free, estimator) differ from the paper's", report)
 
     def test_saturated_run_is_flagged_beside_the_controller(self):

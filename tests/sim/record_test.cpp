@@ -124,3 +124,57 @@ TEST(Record, ResizeSizesEveryCableVector) {
 
 }  // namespace
 }  // namespace cdpr::sim
+
+namespace cdpr::sim {
+namespace {
+
+// Four samples of two cables in [10, 100] N, rate cap 40 N/s at T = 0.5 s (20 N per step).
+// Step by step, by hand: k = 0 (10, 50) on τmin; k = 1 (30, 50): Δ = (20, 0) on the cap;
+// k = 2 (30, 60): Δ = (0, 10), free; k = 3 (50, 100 − 1e-8): on τmax (within 1e-9·100 = 1e-7 N),
+// Δ = (20, 40 − 1e-8) on the cap (and beyond it: the cap counts reaching it).
+TEST(Metrics, StepsOnTheBoundsAndOnTheRateCapAreCounted) {
+  Record r;
+  r.num_cables = 2;
+  r.resize(4);
+  r.time = {0.0, 0.5, 1.0, 1.5};
+  r.tensions[0] = Eigen::Vector2d(10.0, 50.0);
+  r.tensions[1] = Eigen::Vector2d(30.0, 50.0);
+  r.tensions[2] = Eigen::Vector2d(30.0, 60.0);
+  r.tensions[3] = Eigen::Vector2d(50.0, 100.0 - 1e-8);
+  CommandLimits limits{Eigen::Vector2d(10.0, 10.0), Eigen::Vector2d(100.0, 100.0), 40.0};
+  const Metrics m = compute_metrics(r, 0.5, limits);
+  EXPECT_EQ(m.bound_steps, 2u);         // k = 0 and k = 3
+  EXPECT_EQ(m.tension_max_steps, 1u);   // k = 3
+  EXPECT_EQ(m.rate_limited_steps, 2u);  // k = 1 and k = 3
+  EXPECT_TRUE(m.has_rate_cap);
+  // 1e-6 N away from a bound (ten times the band) is not on it; no cap, nothing counted.
+  r.tensions[0] = Eigen::Vector2d(10.0 + 1e-6, 50.0);
+  r.tensions[3] = Eigen::Vector2d(50.0, 100.0 - 1e-6);
+  const Metrics off = compute_metrics(r, 0.5, {limits.tension_min, limits.tension_max, 0.0});
+  EXPECT_EQ(off.bound_steps, 0u);
+  EXPECT_EQ(off.rate_limited_steps, 0u);
+  EXPECT_FALSE(off.has_rate_cap);
+  // Without limits (the old call), nothing is counted.
+  EXPECT_EQ(compute_metrics(r, 0.5).bound_steps, 0u);
+}
+
+TEST(Metrics, CableTensionsBeyondTauMaxAndSlackCablesAreCounted) {
+  Record r;
+  r.num_cables = 2;
+  r.has_cable_tensions = true;
+  r.resize(3);
+  r.time = {0.0, 0.5, 1.0};
+  for (VectorX& t : r.tensions) t = Eigen::Vector2d(50.0, 50.0);  // commands well inside
+  r.cable_tensions[0] = Eigen::Vector2d(50.0, 50.0);
+  r.cable_tensions[1] = Eigen::Vector2d(0.0, 150.0);  // one slack, one beyond 100 N
+  r.cable_tensions[2] = Eigen::Vector2d(101.0, 20.0);
+  const Metrics m =
+      compute_metrics(r, 0.5, {Eigen::Vector2d(10.0, 10.0), Eigen::Vector2d(100.0, 100.0), 0.0});
+  EXPECT_EQ(m.slack_cable_steps, 1u);
+  EXPECT_EQ(m.cable_over_max_steps, 2u);
+  EXPECT_EQ(m.bound_steps, 0u);
+  EXPECT_DOUBLE_EQ(m.max_cable_tension, 150.0);
+}
+
+}  // namespace
+}  // namespace cdpr::sim

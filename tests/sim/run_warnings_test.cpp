@@ -55,3 +55,63 @@ TEST(RunWarnings, RunWarningsCollectsBoth) {
 
 }  // namespace
 }  // namespace cdpr::sim
+
+namespace cdpr::sim {
+namespace {
+
+TEST(RunWarnings, StepsOnTauMaxOrTheRateCapFromOnePercentOn) {
+  Metrics m;
+  m.saturation.samples = 1000;
+  m.bound_steps = 1000;  // on τmin all the time: what a minimum-tension distribution does
+  m.tension_max_steps = 9;  // 0.9 %
+  m.rate_limited_steps = 9;
+  m.has_rate_cap = true;
+  EXPECT_EQ(bound_warning(m), "");
+  EXPECT_EQ(rate_limit_warning(m), "");
+  m.tension_max_steps = 10;
+  m.rate_limited_steps = 10;
+  const std::string bound = bound_warning(m);
+  EXPECT_NE(bound.find("tau_max in 10 of 1000 steps (1.0 %"), std::string::npos) << bound;
+  EXPECT_NE(bound.find("tau_max in 1000, bound_steps"), std::string::npos) << bound;
+  const std::string rate = rate_limit_warning(m);
+  EXPECT_NE(rate.find("rate cap"), std::string::npos) << rate;
+  EXPECT_NE(rate.find("10 of 1000 steps"), std::string::npos) << rate;
+  m.has_rate_cap = false;  // PID+ and SMC have none: never a rate warning
+  EXPECT_EQ(rate_limit_warning(m), "");
+}
+
+TEST(RunWarnings, TrackingLostFromATenthOfTheGuardOn) {
+  Metrics m;
+  SimulationConfig config;
+  config.divergence_translation = 0.4;
+  config.divergence_rotation = 1.0;
+  m.max_translation_error = 0.039;
+  m.max_rotation_error = 0.099;
+  EXPECT_EQ(tracking_lost_warning(m, config), "");
+  m.max_translation_error = 0.365;  // the MPC on elastic cables, "completed"
+  const std::string lost = tracking_lost_warning(m, config);
+  EXPECT_NE(lost.find("tracking lost"), std::string::npos) << lost;
+  EXPECT_NE(lost.find("0.365 m"), std::string::npos) << lost;
+  m.max_translation_error = 0.0;
+  m.max_rotation_error = 0.473;
+  EXPECT_NE(tracking_lost_warning(m, config), "");
+}
+
+TEST(RunWarnings, CablesBeyondTauMax) {
+  Metrics m;
+  m.saturation.samples = 6834;
+  EXPECT_EQ(cable_over_max_warning(m), "");
+  m.has_cable_tensions = true;
+  m.max_cable_tension = 1652.0;
+  EXPECT_EQ(cable_over_max_warning(m), "");
+  m.cable_over_max_steps = 12;
+  const std::string over = cable_over_max_warning(m);
+  EXPECT_NE(over.find("12 of 6834 steps"), std::string::npos) << over;
+  EXPECT_NE(over.find("1652 N"), std::string::npos) << over;
+  SimulationConfig config;
+  config.control_period = 1e-3;
+  EXPECT_EQ(run_warnings(m, config).size(), 1u);
+}
+
+}  // namespace
+}  // namespace cdpr::sim

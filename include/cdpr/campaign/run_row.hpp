@@ -19,7 +19,7 @@ struct RunResult {
 
 //! The header of runs.csv: run, controller, sample, one column per vary path, the nine scalar
 //! metrics of metrics.json, status, then max_cable_tension, min_cable_tension (empty without an
-//! elastic plant), stop_time and message.
+//! elastic plant), stop_time, message, then bound_steps and rate_limited_steps (Metrics).
 std::string runs_csv_header(const io::Campaign& campaign);
 
 //! Number of fields of a runs.csv line of this campaign.

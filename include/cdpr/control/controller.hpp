@@ -43,6 +43,9 @@ class Controller {
   virtual std::string_view name() const = 0;
   //! The control period the controller was designed for (s); simulate() refuses another one.
   virtual double control_period() const = 0;
+  //! The cap the controller puts on every |τ̇_i| (N/s), or 0 when it has none (PID+, SMC): what
+  //! the run's `rate_limited_steps` counts against.
+  virtual double max_tension_rate() const { return 0.0; }
 
   //! Called once before the loop, at time t0 with the initial state. Sizes all workspaces.
   virtual void reset(double t0, const PlatformState& state,

@@ -98,6 +98,7 @@ class MpcController final : public Controller {
   ~MpcController() override;
   std::string_view name() const override { return "mpc"; }
   double control_period() const override;
+  double max_tension_rate() const override;
   const qp::Problem* last_qp_problem() const override { return &last_problem(); }
   const qp::Result* last_qp_result() const override { return &last_result(); }
   //! Start-up tension (see set_previous_tensions), then one warm-up solve of the QP at (t0,

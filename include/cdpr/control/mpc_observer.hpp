@@ -55,6 +55,20 @@ struct MpcObserverSettings {
   void validate() const;
 };
 
+//! The filter's noise model scaled to a robot, for every value a scenario does not set
+//! (docs/gains.md, "Kalman filter defaults"). With W = m·g the platform's weight (N) and L the
+//! largest distance of an attachment point from the platform's reference point (m), each rounded
+//! to one significant digit as a person would write it:
+//!   force_rate = 0.2·W N/√s, moment_rate = 0.2·W·L N·m/√s,
+//!   initial_force_sigma = 0.01·W N, initial_moment_sigma = 0.01·W·L N·m.
+//! The other fields keep the struct's defaults (the measurement σ too: docs/gains.md says why the
+//! sensor's own σ is not taken). On the paper's 1000 kg stand-in this is exactly the struct's
+//! defaults (2000, 2000, 100, 100).
+MpcObserverSettings observer_settings_for(const model::RobotModel& model);
+
+//! `value` > 0 rounded to one significant digit (1962 → 2000, 0.981 → 1); 0 stays 0.
+double round_to_one_digit(double value);
+
 class MpcObserver {
  public:
   //! Keeps a reference to `model` (it must outlive the observer); `time_step` is the control

@@ -46,6 +46,21 @@ struct SaturationCounts {
   double saturated_fraction() const;
 };
 
+//! What a run's tension commands are held against for Metrics::bound_steps and
+//! Metrics::rate_limited_steps.
+struct CommandLimits {
+  VectorX tension_min, tension_max;  //!< N, per cable; empty: bound_steps is not counted
+  double max_tension_rate = 0.0;     //!< N/s, the controller's cap on |τ̇_i|; 0: none
+};
+
+//! The limits of `model` and `controller` (Controller::max_tension_rate).
+CommandLimits command_limits(const model::RobotModel& model,
+                             const control::Controller& controller);
+
+//! Relative closeness to a limit that counts as "on" it: 1e-9·τmax for the tension bounds, 1e-9 of
+//! the rate cap for |Δτ| (docs/interfaces.md, Part 3).
+inline constexpr double kOnLimitTolerance = 1e-9;
+
 //! The contract's metrics (docs/interfaces.md, "metrics.json").
 struct Metrics {
   double max_translation_error = 0.0, rms_translation_error = 0.0;  //!< m
@@ -59,9 +74,25 @@ struct Metrics {
   double max_cable_tension = 0.0, min_cable_tension = 0.0;
   TimeStatistics control_time_us;
   SaturationCounts saturation;
+  //! Steps k where some command τ_i(k) is within kOnLimitTolerance·τmax_i of τmin_i or τmax_i: a
+  //! controller (the MPC above all) can sit on its bounds without falling back or clipping.
+  std::size_t bound_steps = 0;
+  //! The steps of bound_steps with some command on τmax (the others are on τmin only, where a
+  //! minimum-tension redundancy resolution puts slack-side cables on purpose).
+  std::size_t tension_max_steps = 0;
+  //! Steps k ≥ 1 where some |τ_i(k) − τ_i(k−1)| is within kOnLimitTolerance of the rate cap
+  //! max_tension_rate·T; 0 for a controller without a cap.
+  std::size_t rate_limited_steps = 0;
+  bool has_rate_cap = false;  //!< the limits had a rate cap
+  //! Steps where some cable's tension at the platform exceeded its τmax_i, and where some cable
+  //! was slack (tension ≤ 0), when the record has cable tensions.
+  std::size_t cable_over_max_steps = 0, slack_cable_steps = 0;
 };
 
-Metrics compute_metrics(const Record& record, double control_period);
+//! The metrics of a run; bound_steps and rate_limited_steps are counted against `limits` (left at
+//! 0 when its vectors are empty / its rate is 0).
+Metrics compute_metrics(const Record& record, double control_period,
+                        const CommandLimits& limits = {});
 
 //! Median (mean of the two middle values for an even count), p99 by nearest rank (the
 //! ⌈0.99·n⌉-th smallest sample) and max; all zero for no samples.

@@ -40,6 +40,11 @@ struct SimulationConfig {
   double divergence_rotation = 1.0;
 };
 
+//! The divergence guard scaled to a robot (m): a tenth of its frame's size (the diagonal of the
+//! bounding box of its anchors), at most 1 m (the guard of the paper's robots, whose frames
+//! are 10 m and more). A scenario without `divergence.translation` gets this.
+double default_divergence_translation(const model::RobotModel& model);
+
 enum class SimulationStatus {
   completed,  //!< ran to the end
   diverged,   //!< stopped early: error or state out of bounds (record is partial)
