@@ -290,8 +290,15 @@
       const c = rampColor(i / Math.max(1, numCables - 1)).map((v) => Math.round(255 * v));
       tensionSeries.push({ t: run.t, v: (k) => run.tension[k * numCables + i], color: 'rgb(' + c.join(',') + ')' });
     }
+    // The axis reaches the largest tension of the run, not only τmax: elastic cables can carry
+    // far more than the commands' limit, and that must show.
+    if (run.tensionPeak === undefined) {
+      run.tensionPeak = -Infinity;
+      for (const v of run.tension) if (v > run.tensionPeak) run.tensionPeak = v;
+    }
+    const runHigh = Math.max(tensionHigh, run.tensionPeak);
     drawPlot(document.getElementById('plot-tension'), 'tensions of ' + run.controller + ' (' + data.tension_source + ')',
-             'N', tensionSeries, 0, 1.05 * tensionHigh, t,
+             'N', tensionSeries, 0, 1.05 * runHigh, t,
              [{ value: tensionLow, color: '#ff40ff' }, { value: tensionHigh, color: '#ff2020' }]);
   }
 

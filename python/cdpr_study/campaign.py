@@ -18,6 +18,8 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .units import controller_colour  # noqa: E402
+
 METRICS = [  # column, label, scale to the unit shown
     ("max_translation_error", "max e_trans [mm]", 1e3),
     ("rms_translation_error", "RMS e_trans [mm]", 1e3),
@@ -27,9 +29,11 @@ FIXED = {
     "run", "controller", "sample", "max_translation_error", "rms_translation_error",
     "max_rotation_error", "rms_rotation_error", "max_tension", "min_tension", "max_tension_rate",
     "max_rms_tension_rate", "energy", "status", "max_cable_tension", "min_cable_tension",
-    "stop_time", "message",
+    "stop_time", "message", "bound_steps", "rate_limited_steps",
 }
-COLOURS = ["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e"]
+def colours(controllers):
+    """The colours of `cdpr compare` (units.controller_colour): one colour table for every figure."""
+    return [controller_colour(c, controllers) for c in controllers]
 
 
 class CampaignInputError(Exception):
@@ -100,7 +104,7 @@ def distributions_figure(rows, controllers, directory):
                 for c in controllers]
         data = [[x for x in d if math.isfinite(x)] or [math.nan] for d in data]
         parts = axis.boxplot(data, patch_artist=True, showfliers=True)
-        for patch, colour in zip(parts["boxes"], COLOURS):
+        for patch, colour in zip(parts["boxes"], colours(controllers)):
             patch.set_facecolor(colour)
             patch.set_alpha(0.55)
         axis.set_xticks(range(1, len(controllers) + 1), controllers)
@@ -109,7 +113,7 @@ def distributions_figure(rows, controllers, directory):
         axis.grid(True, alpha=0.35)
     rates = [100.0 * sum(1 for r in rows if r["controller"] == c and r["status"] != "completed")
              / max(1, sum(1 for r in rows if r["controller"] == c)) for c in controllers]
-    axes[-1].bar(controllers, rates, color=COLOURS[: len(controllers)], alpha=0.8)
+    axes[-1].bar(controllers, rates, color=colours(controllers), alpha=0.8)
     for i, rate in enumerate(rates):
         axes[-1].text(i, rate + 2, f"{rate:.0f} %", ha="center", fontsize=9)
     axes[-1].set_ylim(0, 100)
@@ -135,7 +139,7 @@ def versus_figure(rows, controllers, varied, directory):
         values = [r[column] for r in rows]
         numeric = all(math.isfinite(number(v)) for v in values)
         labels = sorted(set(values), key=lambda v: (number(v), v)) if not numeric else None
-        for c, colour in zip(controllers, COLOURS):
+        for c, colour in zip(controllers, colours(controllers)):
             sel = [r for r in completed(rows) if r["controller"] == c]
             x = [number(r[column]) if numeric else labels.index(r[column]) for r in sel]
             y = [number(r["max_translation_error"]) * 1e3 for r in sel]

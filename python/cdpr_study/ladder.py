@@ -150,6 +150,14 @@ def _winner(rows, scenario, rung, controllers, key):
     return best
 
 
+def _count(row, key):
+    """An integer column of newer ladder.csv files (slack_cable_steps, ...); 0 when absent."""
+    try:
+        return int(row.get(key) or 0)
+    except ValueError:
+        return 0
+
+
 def report(directory, rows, scenarios, rungs, controllers):
     lines = ["# The ladder: the controllers on the robot as built", ""]
     lines.append(
@@ -175,6 +183,10 @@ def report(directory, rows, scenarios, rungs, controllers):
                     continue
                 outcome = "completed" if row["status"] == "completed" else f"**diverged** at {sig(row['stop_time'], 3)} s"
                 cable = "–" if row["max_cable_tension"] == 0 else f"{sig(row['min_cable_tension'] / 1e3, 3)} … {sig(row['max_cable_tension'] / 1e3, 3)}"
+                # Slack cables (tension <= 0) flagged beside the numbers (ladder.csv since it has the column).
+                slack = _count(row, "slack_cable_steps")
+                if slack:
+                    cable += f" ⚠ slack in {slack} steps"
                 qp = "–" if row["qp_iterations_max"] == 0 else f"{sig(row['qp_iterations_mean'], 3)} / {int(row['qp_iterations_max'])}"
                 lines.append(
                     "| "

@@ -166,6 +166,18 @@ def _num(value):
     return str(value)
 
 
+def _gain_text(value):
+    """A gain for a human: 6 significant digits (the files keep every digit), a list of equal
+    values once with its count (PID+ gains converted from a response are 8 equal 17-digit numbers)."""
+    if isinstance(value, float) and not value.is_integer():
+        return f"{value:.6g}"
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        if all(v == value[0] for v in value) and len(value) > 1:
+            return f"{_gain_text(value[0])} (each of {len(value)})"
+        return "[" + ", ".join(_gain_text(v) for v in value) + "]"
+    return _num(value)
+
+
 def _bound_text(bound):
     if isinstance(bound, list):
         if len(set(bound)) == 1:
@@ -245,7 +257,7 @@ def _scenario_section(study):
         rows = []
         for name, gains in s.controllers.items():
             if isinstance(gains, dict):
-                text = ", ".join(f"{k} = {_num(v)}" for k, v in gains.items())
+                text = ", ".join(f"{k} = {_gain_text(v)}" for k, v in gains.items())
             else:
                 text = _num(gains)
             ran = "yes" if name in study.runs else "no"

@@ -21,6 +21,15 @@ namespace {
 
 using namespace detail;
 
+namespace {
+// A computed number in a message: 5 significant digits (16916.911964976898 → 16917).
+std::string significant(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.5g", value);
+  return text;
+}
+}  // namespace
+
 constexpr long long kMinHorizon = 2;      // see read_mpc
 constexpr long long kMaxHorizon = 10000;  // beyond this the dense MPC QP is not meaningful
 // The MPC's dense QP has m·horizon variables and two n×n matrices: 2000 variables is 64 MB.
@@ -172,10 +181,11 @@ void read_pid_plus(const YAML::Node& node, const std::string& file, const model:
     const double omega = sc.pid_plus_response->natural_frequency;
     if (!(pole * control_period < kMaxPolePeriodProduct)) {
       const double omega_max = omega * kMaxPolePeriodProduct / (pole * control_period);
+      // Computed values in 5 significant digits (a person reads them); the file's own verbatim.
       fail(optional(node, "natural_frequency"), child_path(path, "natural_frequency"),
-           format_number(omega) + " rad/s, whose fastest pole is " + format_number(pole) +
+           format_number(omega) + " rad/s, whose fastest pole is " + significant(pole) +
                " 1/s on this robot",
-           "at most " + format_number(omega_max) + " rad/s for damping_ratio " +
+           "at most " + significant(omega_max) + " rad/s for damping_ratio " +
                format_number(sc.pid_plus_response->damping_ratio) + " at control_period " +
                format_number(control_period) + " s (the fastest pole must stay below 2/" +
                "control_period; see docs/gains.md)",
