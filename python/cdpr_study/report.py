@@ -16,6 +16,8 @@ VERDICT_MARKUP = {
 #: A run is flagged as saturated from this share of its steps on; the same threshold as the
 #: `cdpr: warning:` line of the command line (sim::kSaturatedShareWarning).
 SATURATED_SHARE_WARNING = 0.10
+#: The same for commands on τmax or on the rate cap (sim::kOnLimitShareWarning).
+ON_LIMIT_SHARE_WARNING = 0.01
 
 
 def saturation(run):
@@ -65,8 +67,7 @@ def _limit_steps_text(run, key):
     if steps is None or samples is None:
         return "–"
     share = steps / samples if samples else 0.0
-    flag = "⚠ " if samples and share >= SATURATED_SHARE_WARNING else ""
-    return f"{flag}{steps} of {samples} steps ({share * 100:.1f} %)"
+    return f"{steps} of {samples} steps ({share * 100:.1f} %)"
 
 
 def _cable_tension_text(study, run):
@@ -87,12 +88,16 @@ def _limit_warnings(study):
         label = controller_label(name)
         samples = _count(run, "samples")
         for key, what in (
-            ("bound_steps", "sat on a tension bound (τmin or τmax)"),
-            ("rate_limited_steps", "changed at its tension-rate cap"),
+            ("tension_max_steps", "sat on τmax"),
+            ("rate_limited_steps", "changed its tensions at its rate cap"),
         ):
             steps = _count(run, key)
-            if steps is not None and samples and steps / samples >= SATURATED_SHARE_WARNING:
-                lines.append(f"**{label} {what}** in {_limit_steps_text(run, key)[2:]} (`{key}` in metrics.json).")
+            if steps is not None and samples and steps / samples >= ON_LIMIT_SHARE_WARNING:
+                share = steps / samples * 100
+                lines.append(
+                    f"**{label} {what}** in {steps} of {samples} steps ({share:.1f} %; `{key}` in metrics.json): "
+                    "its commands were on a limit without any fallback or clipping."
+                )
         cable = run.metrics_json.get("max_cable_tension")
         if isinstance(cable, (int, float)) and not isinstance(cable, bool) and cable > tau_max:
             lines.append(

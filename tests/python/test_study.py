@@ -581,6 +581,63 @@ class UserFacingReportTest(StudyTestBase):
         self.assertIn("after the run's end at 4", report)
 
 
+class ElasticPlantTest(StudyTestBase):
+    """With an elastic plant the cables carry what the commands do not say (the issue: 0.76-2.35 kN
+    in the cables, figures and report showing commands <= 200 N)."""
+
+    def _add_cable_tensions(self, name, extra):
+        """Appends cable_tension_i = tension_i + extra to NAME/timeseries.csv, as cdpr writes them."""
+        path = os.path.join(self.root, name, "timeseries.csv")
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+        header = rows[0]
+        first = header.index("tension_1")
+        rows[0] = header + [f"cable_tension_{i}" for i in range(1, NUM_CABLES + 1)]
+        for row in rows[1:]:
+            row += [repr(float(row[first + i]) + extra) for i in range(NUM_CABLES)]
+        with open(path, "w", newline="") as handle:
+            csv.writer(handle).writerows(rows)
+
+    def test_the_cables_real_tensions_are_read_shown_and_flagged(self):
+        write_study(self.root, holds_case())
+        self._add_cable_tensions("mpc", 2000.0)
+        samples = int(round(DURATION / PERIOD)) + 1
+        update_metrics_json(self.root, "mpc", {"max_cable_tension": TAU_MAX + 1500.0, "min_cable_tension": 2100.0,
+                                                "samples": samples, "bound_steps": 900, "tension_max_steps": 300,
+                                                "rate_limited_steps": 40})
+        study = data.load_study(self.root)
+        mpc = study.runs["mpc"]
+        self.assertIsNotNone(mpc.cable_tensions)
+        np.testing.assert_allclose(mpc.shown_tensions, mpc.tensions + 2000.0)
+        self.assertIsNone(study.runs["smc"].cable_tensions)
+        self.assertIs(study.runs["smc"].shown_tensions, study.runs["smc"].tensions)
+        report = self.run_ok(self.root)
+        self.assertIn("max_cable_tension (elastic plant)", report)
+        self.assertIn("the cables carried more than τmax", report)
+        self.assertIn(f"**MPC sat on τmax** in 300 of {samples} steps", report)
+        self.assertIn(f"**MPC changed its tensions at its rate cap** in 40 of {samples} steps", report)
+        self.assertIn(f"900 of {samples} steps", report)  # bound_steps, in the metrics table
+        self.assertIn("the tensions the elastic cables carried, not the commands", report)
+
+    def test_fig5_names_a_run_that_stopped_before_its_window(self):
+        from cdpr_study import figures
+
+        specs = holds_case()
+        specs["pid_plus"]["stop_after"] = 0.5  # long before the disturbance's window
+        write_study(self.root, specs, complete={"pid_plus": False})
+        study = data.load_study(self.root)
+        captured = {}
+        original = figures._save
+        figures._save = lambda figure, staging, name: captured.setdefault(name, figure)
+        try:
+            figures.figure_tensions(study, self.root)
+        finally:
+            figures._save = original
+        axes = captured["fig5_tensions"].axes
+        titles = [axis.get_title(loc="left") for axis in axes]
+        self.assertTrue(any(t.startswith("(a) PID+") for t in titles), titles)
+
+
 class BadInputTest(StudyTestBase):
     def assert_fails(self, fragment):
         result = run_package(self.root)
