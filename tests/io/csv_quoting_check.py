@@ -42,7 +42,7 @@ def read_csv(path):
 def main():
     cli, source, work = sys.argv[1:4]
     shutil.rmtree(work, ignore_errors=True)
-    robot = os.path.join(source, "robots", "hephaestus_standin.yaml")
+    robot = os.path.join(os.path.abspath(source), "robots", "hephaestus_standin.yaml")
     text = SCENARIO.format(robot=robot)
     hostile = ["a/s.yaml", "b/s.yaml", "a,b.yaml", 'q"x\ny.yaml']
     paths = []

@@ -201,3 +201,26 @@ TEST_F(ReplayPage, ASixSecondRunIsSmall) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(ReplayPage, TheLegendSitsBesideTheViewAndNamesItsSourceOnce) {
+  // The issue: the colour bar read "cable tension, cable tensions" and the legend covered the 3D
+  // view (it was positioned over it). The legend is now a panel before the view in one row.
+  cdpr::io::ReplayRun run;
+  run.controller = "mpc";
+  run.result = &result;
+  const std::string html = cdpr::io::replay_html(scenario, {run});
+  EXPECT_EQ(html.find("cable tension, <span id=\"tension-source\">"), std::string::npos);
+  EXPECT_NE(html.find("colour: <span id=\"tension-source\">"), std::string::npos);
+  const std::size_t main = html.find("<div id=\"main\">"), hud = html.find("<div id=\"hud\">"),
+                    view = html.find("<div id=\"view\">");
+  ASSERT_NE(main, std::string::npos);
+  EXPECT_LT(main, hud);
+  EXPECT_LT(hud, view);  // a sibling before the view, not a child over it
+  EXPECT_EQ(html.find("#hud { position: absolute"), std::string::npos);
+  // The tension plot's axis reaches the run's own largest tension, not only 1.05·τmax.
+  EXPECT_NE(html.find("Math.max(tensionHigh, run.tensionPeak)"), std::string::npos);
+}
+
+}  // namespace
