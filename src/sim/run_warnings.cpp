@@ -58,8 +58,8 @@ std::string bound_warning(const Metrics& metrics) {
   const std::size_t samples = metrics.saturation.samples;
   if (samples == 0 || share(metrics.tension_max_steps, samples) < kOnLimitShareWarning) return {};
   return "a tension command sat on tau_max in " + steps_text(metrics.tension_max_steps, samples) +
-         " (on tau_min or tau_max in " + std::to_string(metrics.bound_steps) +
-         ", bound_steps in metrics.json): there the controller had no tension left to pull with";
+         "; on tau_min or tau_max in " + std::to_string(metrics.bound_steps) +
+         " (bound_steps in metrics.json): there the controller had no tension left to pull with";
 }
 
 std::string rate_limit_warning(const Metrics& metrics) {
@@ -77,6 +77,10 @@ std::string tracking_lost_warning(const Metrics& metrics, const SimulationConfig
   const double rot_limit = kTrackingLostShare * config.divergence_rotation;
   if (!(metrics.max_translation_error >= trans_limit) &&
       !(metrics.max_rotation_error >= rot_limit))
+    return {};
+  // Beyond the guard the run stopped as diverged, and says so itself.
+  if (metrics.max_translation_error > config.divergence_translation ||
+      metrics.max_rotation_error > config.divergence_rotation)
     return {};
   return "tracking lost: max translation error " + meters_text(metrics.max_translation_error) +
          " m, max rotation error " + meters_text(metrics.max_rotation_error) + " rad, at least " +

@@ -426,7 +426,9 @@ TEST(RobustnessDivergence, DivergingRunStopsEarlyMarkedIncompleteWithSafeTension
   const Output o = run("simulate " + quote((dir / "scenario.yaml").string()) +
                        " --controller pid_plus --quiet --force --out " + quote(out.string()));
   ASSERT_EQ(o.status, 3) << o.err;
-  EXPECT_LE(count_lines(o.err), 3) << o.err;  // the --force and saturation warnings, the stop
+  // The --force, saturation and on-tau_max warnings, the stop (no "tracking lost": it diverged).
+  EXPECT_LE(count_lines(o.err), 4) << o.err;
+  EXPECT_EQ(o.err.find("tracking lost"), std::string::npos) << o.err;
   EXPECT_NE(o.err.find("stopped at t = "), std::string::npos) << o.err;
 
   const auto metrics = nlohmann::json::parse(slurp(out / "metrics.json"));

@@ -72,7 +72,7 @@ TEST(RunWarnings, StepsOnTauMaxOrTheRateCapFromOnePercentOn) {
   m.rate_limited_steps = 10;
   const std::string bound = bound_warning(m);
   EXPECT_NE(bound.find("tau_max in 10 of 1000 steps (1.0 %"), std::string::npos) << bound;
-  EXPECT_NE(bound.find("tau_max in 1000, bound_steps"), std::string::npos) << bound;
+  EXPECT_NE(bound.find("tau_min or tau_max in 1000 (bound_steps"), std::string::npos) << bound;
   const std::string rate = rate_limit_warning(m);
   EXPECT_NE(rate.find("rate cap"), std::string::npos) << rate;
   EXPECT_NE(rate.find("10 of 1000 steps"), std::string::npos) << rate;
@@ -95,6 +95,8 @@ TEST(RunWarnings, TrackingLostFromATenthOfTheGuardOn) {
   m.max_translation_error = 0.0;
   m.max_rotation_error = 0.473;
   EXPECT_NE(tracking_lost_warning(m, config), "");
+  m.max_translation_error = 0.41;  // past the guard: the run diverged and says so itself
+  EXPECT_EQ(tracking_lost_warning(m, config), "");
 }
 
 TEST(RunWarnings, CablesBeyondTauMax) {

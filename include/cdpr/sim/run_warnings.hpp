@@ -42,7 +42,8 @@ std::string rate_limit_warning(const Metrics& metrics);
 inline constexpr double kTrackingLostShare = 0.1;
 
 //! One line when the max translation or rotation error reached kTrackingLostShare of the guard of
-//! `config` (divergence_translation, divergence_rotation), else "".
+//! `config` (divergence_translation, divergence_rotation) without passing it, else "" (a run past
+//! the guard stopped as diverged, which its own message says).
 std::string tracking_lost_warning(const Metrics& metrics, const SimulationConfig& config);
 
 //! One line when some cable's tension at the platform exceeded its τmax (an elastic plant: the
