@@ -23,8 +23,8 @@ void print_summary(const std::vector<io::RunOutput>& runs) {
   std::fprintf(stderr, "\n%-9s %12s %12s %12s %12s", "controller", "max e [mm]", "rms e [mm]",
                "max rot[mrad]", cables ? "max cmd [N]" : "max tau [N]");
   if (cables) std::fprintf(stderr, " %12s", "cable tau[N]");
-  std::fprintf(stderr, " %12s %12s %10s %10s %9s %9s\n", "max dtau[N/s]", "rms dtau",
-               "energy [J]", "step [us]", "on bound", "on rate");
+  std::fprintf(stderr, " %12s %12s %10s %10s %9s %9s\n", "max dtau[N/s]", "rms dtau", "energy [J]",
+               "step [us]", "on bound", "on rate");
   for (const io::RunOutput& r : runs) {
     const sim::Metrics& m = r.metrics;
     std::fprintf(stderr, "%-9s %12.3f %12.3f %12.3f %12.0f", r.controller.c_str(),

@@ -40,8 +40,8 @@ int run_ladder(const LadderArgs& args) {
       std::fprintf(stderr,
                    "cdpr: warning: %s / %s / %s: a cable pulled beyond tau_max in %zu of %zu "
                    "steps (max cable tension %.4g N)\n",
-                   r.scenario.c_str(), r.rung.c_str(), r.controller.c_str(),
-                   m.cable_over_max_steps, m.saturation.samples, m.max_cable_tension);
+                   r.scenario.c_str(), r.rung.c_str(), r.controller.c_str(), m.cable_over_max_steps,
+                   m.saturation.samples, m.max_cable_tension);
     if (!args.quiet)
       std::fprintf(stderr, "%-22s %-12s %-9s max e %8.3f mm  rms %8.3f mm  step %7.1f us  %s\n",
                    r.scenario.c_str(), r.rung.c_str(), r.controller.c_str(),

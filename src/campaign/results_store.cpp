@@ -142,7 +142,8 @@ void ResultsStore::append(const RunResult& result, const std::string& worker) {
   ++done_count_;
   write_all(timing_fd_,
             std::to_string(result.run) + "," + io::shortest_number(result.wall_seconds) + "," +
-                io::shortest_number(result.cpu_seconds) + "," + io::csv_field_one_line(worker) + "\n",
+                io::shortest_number(result.cpu_seconds) + "," + io::csv_field_one_line(worker) +
+                "\n",
             dir_ + "/timing.csv");
 }
 

@@ -53,8 +53,7 @@ void add_cable_tension_extremes(const Record& record, Metrics& metrics) {
 
 // Steps where some cable pulled beyond its τmax (the command stayed within it: the elastic cable
 // did not), and steps where some cable went slack.
-void add_cable_tension_limits(const Record& record, const CommandLimits& limits,
-                              Metrics& metrics) {
+void add_cable_tension_limits(const Record& record, const CommandLimits& limits, Metrics& metrics) {
   if (!record.has_cable_tensions) return;
   const bool have_max = limits.tension_max.size() == record.num_cables;
   for (const VectorX& t : record.cable_tensions) {
@@ -64,8 +63,8 @@ void add_cable_tension_limits(const Record& record, const CommandLimits& limits,
   }
 }
 
-void count_steps_on_limits(const Record& record, double control_period,
-                           const CommandLimits& limits, Metrics& metrics) {
+void count_steps_on_limits(const Record& record, double control_period, const CommandLimits& limits,
+                           Metrics& metrics) {
   const std::size_t n = record.size();
   const Eigen::Index m = record.tensions.front().size();
   metrics.has_rate_cap = limits.max_tension_rate > 0.0;
@@ -132,8 +131,7 @@ SaturationCounts count_saturation(const std::vector<control::ControlDiagnostics>
 
 }  // namespace
 
-Metrics compute_metrics(const Record& record, double control_period,
-                        const CommandLimits& limits) {
+Metrics compute_metrics(const Record& record, double control_period, const CommandLimits& limits) {
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     throw ArgumentError("compute_metrics: control_period must be positive, got " +
                         format_number(control_period));

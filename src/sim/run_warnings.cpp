@@ -75,8 +75,7 @@ std::string rate_limit_warning(const Metrics& metrics) {
 std::string tracking_lost_warning(const Metrics& metrics, const SimulationConfig& config) {
   const double trans_limit = kTrackingLostShare * config.divergence_translation;
   const double rot_limit = kTrackingLostShare * config.divergence_rotation;
-  if (!(metrics.max_translation_error >= trans_limit) &&
-      !(metrics.max_rotation_error >= rot_limit))
+  if (!(metrics.max_translation_error >= trans_limit) && !(metrics.max_rotation_error >= rot_limit))
     return {};
   // Beyond the guard the run stopped as diverged, and says so itself.
   if (metrics.max_translation_error > config.divergence_translation ||
@@ -102,9 +101,8 @@ std::string cable_over_max_warning(const Metrics& metrics) {
 std::vector<std::string> run_warnings(const Metrics& metrics, const SimulationConfig& config) {
   std::vector<std::string> out;
   for (std::string line :
-       {saturation_warning(metrics.saturation), bound_warning(metrics),
-        rate_limit_warning(metrics), tracking_lost_warning(metrics, config),
-        cable_over_max_warning(metrics),
+       {saturation_warning(metrics.saturation), bound_warning(metrics), rate_limit_warning(metrics),
+        tracking_lost_warning(metrics, config), cable_over_max_warning(metrics),
         step_time_warning(metrics.control_time_us, config.control_period)})
     if (!line.empty()) out.push_back(std::move(line));
   return out;

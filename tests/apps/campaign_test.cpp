@@ -87,8 +87,9 @@ TEST(CliCampaign, JobsOneGivesEveryRunOnceWithItsStatus) {
   EXPECT_EQ(ref.by_run.rbegin()->first, 11);
   EXPECT_EQ(ref.header.rfind("run,controller,sample,trajectory.max_velocity,", 0), 0u);
   // The steps on the limits, appended after the first columns (which keep their order).
-  const std::string tail = ",status,max_cable_tension,min_cable_tension,stop_time,message,"
-                           "bound_steps,rate_limited_steps";
+  const std::string tail =
+      ",status,max_cable_tension,min_cable_tension,stop_time,message,"
+      "bound_steps,rate_limited_steps";
   ASSERT_GE(ref.header.size(), tail.size());
   EXPECT_EQ(ref.header.substr(ref.header.size() - tail.size()), tail) << ref.header;
   for (const auto& [run, row] : ref.by_run) {

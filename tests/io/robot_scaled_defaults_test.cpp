@@ -69,8 +69,8 @@ class ScaledDefaultsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     static std::atomic<int> counter{0};
-    root_ = fs::temp_directory_path() /
-            ("cdpr_scaled_defaults_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    root_ = fs::temp_directory_path() / ("cdpr_scaled_defaults_" + std::to_string(::getpid()) +
+                                         "_" + std::to_string(counter++));
     fs::create_directories(root_);
     std::ofstream(root_ / "robot.yaml") << kSmallRobot;
   }
@@ -98,16 +98,16 @@ TEST(KalmanDefaults, TheStandInKeepsTodaysAndALightRobotGetsItsOwn) {
   const Scenario standin = load_scenario(test::example_scenario());
   const control::MpcObserverSettings today;  // the struct's defaults: the shipped scenarios' values
   const control::MpcObserverSettings derived = control::observer_settings_for(*standin.robot);
-  EXPECT_EQ(derived.force_rate, today.force_rate);  // 0.2 · 9810 N = 1962 → 2000
+  EXPECT_EQ(derived.force_rate, today.force_rate);    // 0.2 · 9810 N = 1962 → 2000
   EXPECT_EQ(derived.moment_rate, today.moment_rate);  // 0.2 · 9810 · 1.22 = 2403 → 2000
-  EXPECT_EQ(derived.initial_force_sigma, today.initial_force_sigma);  // 98.1 → 100
+  EXPECT_EQ(derived.initial_force_sigma, today.initial_force_sigma);    // 98.1 → 100
   EXPECT_EQ(derived.initial_moment_sigma, today.initial_moment_sigma);  // 120 → 100
   EXPECT_EQ(derived.position_noise, today.position_noise);
 
   const model::RobotModel small(parse_robot_description(kSmallRobot));
   const control::MpcObserverSettings light = control::observer_settings_for(small);
   const double weight = 10.0 * 9.81;
-  EXPECT_EQ(light.force_rate, 20.0);  // 0.2 · 98.1 = 19.6
+  EXPECT_EQ(light.force_rate, 20.0);          // 0.2 · 98.1 = 19.6
   EXPECT_EQ(light.initial_force_sigma, 1.0);  // 0.981
   EXPECT_EQ(light.moment_rate, control::round_to_one_digit(0.2 * weight * kSmallPlatform));  // 4.8
   EXPECT_EQ(light.moment_rate, 5.0);
@@ -149,8 +149,8 @@ TEST_F(ScaledDefaultsTest, TheDivergenceGuardIsATenthOfTheFrameAtMostOneMetre) {
   EXPECT_EQ(load_scenario(test::source_dir() + "/scenarios/cogiro.yaml")
                 .simulation.divergence_translation,
             1.0);
-  const Scenario set =
-      load_scenario(write(std::string(kSmallScenario) + "divergence: {translation: 2.5}\n", "d.yaml"));
+  const Scenario set = load_scenario(
+      write(std::string(kSmallScenario) + "divergence: {translation: 2.5}\n", "d.yaml"));
   EXPECT_EQ(set.simulation.divergence_translation, 2.5);
 }
 
@@ -179,13 +179,14 @@ void expect_todays_rungs(const std::vector<LadderRung>& rungs, int cables) {
 
 TEST_F(ScaledDefaultsTest, LadderRungsKeepThePaperRobotsValuesAndScaleToALightOne) {
   expect_todays_rungs(ladder_rungs(load_scenario(test::example_scenario())), 8);
-  expect_todays_rungs(ladder_rungs(load_scenario(test::source_dir() + "/scenarios/cogiro.yaml")), 8);
+  expect_todays_rungs(ladder_rungs(load_scenario(test::source_dir() + "/scenarios/cogiro.yaml")),
+                      8);
 
   const std::vector<LadderRung> small = ladder_rungs(load_scenario(write(kSmallScenario)));
   const sim::PlantSettings& winches = *small[3].scenario.plant;
   EXPECT_EQ(winches.cables->stiffness[0], 400.0 * 200.0);  // 0.25 % stretch at τmax = 200 N
-  EXPECT_NEAR(winches.cables->damping, 80.0, 1e-12);      // EA · 1 ms
-  EXPECT_NEAR(winches.winches->inertia, 0.05 * 10.0 * 0.05 * 0.05, 1e-15);  // J/r² = 0.5 kg
+  EXPECT_NEAR(winches.cables->damping, 80.0, 1e-12);       // EA · 1 ms
+  EXPECT_NEAR(winches.winches->inertia, 0.05 * 10.0 * 0.05 * 0.05, 1e-15);     // J/r² = 0.5 kg
   EXPECT_NEAR(winches.winches->coulomb_friction, 0.01 * 200.0 * 0.05, 1e-15);  // 2 N of cable
   EXPECT_NEAR(small[2].scenario.plant->sensing->position_noise, 1e-6 * kSmallFrame, 1e-15);
   EXPECT_NEAR(small[4].scenario.plant->perturb->anchor_noise, 5e-4 * kSmallFrame, 1e-15);
@@ -202,7 +203,8 @@ TEST_F(ScaledDefaultsTest, TheShippedRungsFileIsTheDefaultAndAUserCanChangeIt) {
     const std::vector<LadderRung> a = ladder_rungs(*s, shipped), b = ladder_rungs(*s);
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].description, b[k].description);
     EXPECT_EQ(a[3].scenario.plant->winches->inertia, b[3].scenario.plant->winches->inertia);
-    EXPECT_EQ(a[4].scenario.plant->perturb->anchor_noise, b[4].scenario.plant->perturb->anchor_noise);
+    EXPECT_EQ(a[4].scenario.plant->perturb->anchor_noise,
+              b[4].scenario.plant->perturb->anchor_noise);
   }
   const std::string edited = write(
       "rules:\n  winches: {stiffness_max: 1.0e+5}\n  delay: {delay_steps: 3}\n", "rungs.yaml");

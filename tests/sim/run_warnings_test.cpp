@@ -62,7 +62,7 @@ namespace {
 TEST(RunWarnings, StepsOnTauMaxOrTheRateCapFromOnePercentOn) {
   Metrics m;
   m.saturation.samples = 1000;
-  m.bound_steps = 1000;  // on τmin all the time: what a minimum-tension distribution does
+  m.bound_steps = 1000;     // on τmin all the time: what a minimum-tension distribution does
   m.tension_max_steps = 9;  // 0.9 %
   m.rate_limited_steps = 9;
   m.has_rate_cap = true;

@@ -34,18 +34,18 @@ struct LadderRules {
   double stiffness_per_tension_max = 400;  //!< 1/strain at τmax (400: 0.25 % stretch at τmax)
   double damping_time = 1e-3;              //!< s; cable damping = EA · this (N·s)
   double drum_radius = 0.05;               //!< m
-  double inertia_max = 0.01;            //!< kg·m²; J = min(this, reflected_mass_share·m·r²)
-  double reflected_mass_share = 0.05;   //!< J/r² as a share of the platform's mass
-  double coulomb_friction_max = 0.5;    //!< N·m; = min(this, coulomb_tension_share·τmax·r)
-  double coulomb_tension_share = 0.01;  //!< Coulomb friction as a share of τmax at the drum
-  double viscous_time = 0.1;            //!< s; viscous friction = Coulomb friction · this
-  double max_torque = 1000.0;           //!< N·m, the motor's limit (above every τmax·r)
+  double inertia_max = 0.01;               //!< kg·m²; J = min(this, reflected_mass_share·m·r²)
+  double reflected_mass_share = 0.05;      //!< J/r² as a share of the platform's mass
+  double coulomb_friction_max = 0.5;       //!< N·m; = min(this, coulomb_tension_share·τmax·r)
+  double coulomb_tension_share = 0.01;     //!< Coulomb friction as a share of τmax at the drum
+  double viscous_time = 0.1;               //!< s; viscous friction = Coulomb friction · this
+  double max_torque = 1000.0;              //!< N·m, the motor's limit (above every τmax·r)
   // model_error rung
   double mass_scale = 1.1, inertia_scale = 1.2;
-  double com_shift_max = 0.02;            //!< m, along y; = min(this, com_shift_per_platform·L)
-  double com_shift_per_platform = 0.02;   //!< m per m of platform
-  double anchor_noise_max = 0.005;        //!< m; σ = min(this, anchor_noise_per_frame·D)
-  double anchor_noise_per_frame = 5e-4;   //!< m per m of frame
+  double com_shift_max = 0.02;           //!< m, along y; = min(this, com_shift_per_platform·L)
+  double com_shift_per_platform = 0.02;  //!< m per m of platform
+  double anchor_noise_max = 0.005;       //!< m; σ = min(this, anchor_noise_per_frame·D)
+  double anchor_noise_per_frame = 5e-4;  //!< m per m of frame
 };
 
 //! Reads LadderRules from a YAML file (`rules:` with any of the fields above under their rung:

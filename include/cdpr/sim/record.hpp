@@ -54,8 +54,7 @@ struct CommandLimits {
 };
 
 //! The limits of `model` and `controller` (Controller::max_tension_rate).
-CommandLimits command_limits(const model::RobotModel& model,
-                             const control::Controller& controller);
+CommandLimits command_limits(const model::RobotModel& model, const control::Controller& controller);
 
 //! Relative closeness to a limit that counts as "on" it: 1e-9·τmax for the tension bounds, 1e-9 of
 //! the rate cap for |Δτ| (docs/interfaces.md, Part 3).
