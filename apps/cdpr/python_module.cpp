@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cdpr/io/controller_registry.hpp"
 #include "cdpr/io/study.hpp"
 #include "commands.hpp"
 
@@ -27,6 +28,12 @@ int run_python_module(const std::string& module, const std::string& dir) {
   const std::string python = python_interpreter();
   const std::string pythonpath = io::study_python_dir();
   ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
+  // The controller registry (name<TAB>label per line, in order): the figures of a campaign, which
+  // has no scenario.json, colour the controllers as `compare` does.
+  std::string registry;
+  for (const io::ControllerEntry& e : io::controller_registry())
+    registry += std::string(e.name) + "\t" + std::string(e.label) + "\n";
+  ::setenv("CDPR_CONTROLLER_LABELS", registry.c_str(), 1);
   std::vector<std::string> args = {python, "-m", module, dir};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

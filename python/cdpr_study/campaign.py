@@ -18,7 +18,22 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .units import controller_colour  # noqa: E402
+from .units import controller_colour, set_controller_labels  # noqa: E402
+
+#: The CLI hands the controller registry over (a "name<TAB>label" line each, in registry order):
+#: runs.csv has no scenario.json, and the colours must be those of `cdpr compare`.
+REGISTRY_VARIABLE = "CDPR_CONTROLLER_LABELS"
+
+
+def registry_from_environment(environment=None):
+    """{name: label} in registry order from REGISTRY_VARIABLE, or {} when it is not set."""
+    text = (os.environ if environment is None else environment).get(REGISTRY_VARIABLE, "")
+    labels = {}
+    for line in text.splitlines():
+        name, _, label = line.partition("\t")
+        if name:
+            labels[name] = label or name
+    return labels
 
 METRICS = [  # column, label, scale to the unit shown
     ("max_translation_error", "max e_trans [mm]", 1e3),
@@ -197,6 +212,9 @@ def main(argv):
     if len(argv) != 1 or argv[0].startswith("-"):
         print("cdpr_study.campaign: usage: python3 -m cdpr_study.campaign DIR", file=sys.stderr)
         return 1
+    registry = registry_from_environment()
+    if registry:
+        set_controller_labels(registry)
     try:
         print(f"summary: {run(argv[0])}")
     except CampaignInputError as error:

@@ -638,6 +638,34 @@ class ElasticPlantTest(StudyTestBase):
         self.assertTrue(any(t.startswith("(a) PID+") for t in titles), titles)
 
 
+class HumanNumbersAndColoursTest(unittest.TestCase):
+    def test_gains_read_in_six_digits_and_equal_lists_once(self):
+        from cdpr_study import report
+
+        # PID+ gains converted from a response: 8 copies of a 17-digit value.
+        self.assertEqual(report._gain_text([16916.911964976898] * 8), "16916.9 (each of 8)")
+        self.assertEqual(report._gain_text([1.0e-2, 2.5]), "[0.01, 2.5]")
+        self.assertEqual(report._gain_text(71400.0), "71400")  # the paper's gains stay as written
+        self.assertEqual(report._gain_text(6.0e9), "6000000000")
+
+    def test_campaign_figures_colour_controllers_as_compare_does(self):
+        from cdpr_study import campaign
+        from cdpr_study.units import controller_colour
+
+        from cdpr_study.units import set_controller_labels
+
+        # What `cdpr compare` gets from scenario.json, `cdpr campaign` hands over in the environment.
+        registry = campaign.registry_from_environment(
+            {campaign.REGISTRY_VARIABLE: "pid_plus\tPID+\nsmc\tSMC\nmpc\tMPC\n"})
+        self.assertEqual(registry, {"pid_plus": "PID+", "smc": "SMC", "mpc": "MPC"})
+        set_controller_labels(registry)
+        compare_colours = {c: controller_colour(c, list(registry)) for c in registry}
+        # A campaign of SMC alone, or in another order, keeps compare's colour for each controller.
+        self.assertEqual(campaign.colours(["smc"]), [compare_colours["smc"]])
+        self.assertEqual(campaign.colours(["mpc", "pid_plus"]), [compare_colours["mpc"], compare_colours["pid_plus"]])
+        self.assertIn("bound_steps", campaign.FIXED)  # a new runs.csv column, not a varied quantity
+
+
 class BadInputTest(StudyTestBase):
     def assert_fails(self, fragment):
         result = run_package(self.root)
