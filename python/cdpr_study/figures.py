@@ -182,10 +182,11 @@ def figure_errors(study, staging, responses):
         _save(figure, staging, "fig3_errors")
 
 
-def _bar_panel(axis, study, metric, factor, ylabel, title, limit=None, limit_label=None):
+def _bar_panel(axis, study, metric, factor, ylabel, title, limit=None, limit_label=None, value=None):
+    """`value(run)` replaces the metrics.csv column `metric` when given."""
     order = study.controllers
     runs = [study.runs[n] for n in order]
-    values = np.array([r.metrics[metric] * factor for r in runs])
+    values = np.array([(value(r) if value else r.metrics[metric]) * factor for r in runs])
     x = np.arange(len(runs))
     bars = axis.bar(
         x,
@@ -240,15 +241,19 @@ def figure_metrics(study, staging):
         figure, axes = plt.subplots(2, 3, figsize=(12.5, 7.0), constrained_layout=True)
         _bar_panel(axes[0, 0], study, "max_translation_error", 1e3, "max e_trans [mm]", "(a) maximum translation error")
         _bar_panel(axes[0, 1], study, "rms_translation_error", 1e3, "RMS e_trans [mm]", "(b) RMS translation error")
+        # With an elastic plant: what the cables carried (metrics.json's max_cable_tension), which
+        # can be far above the commands and τmax.
+        cables = all(isinstance(r.metrics_json.get("max_cable_tension"), (int, float)) for r in study.runs.values())
         _bar_panel(
             axes[0, 2],
             study,
             "max_tension",
             1e-3,
-            "max τ [kN]",
-            "(c) maximum cable tension",
+            "max cable tension [kN]" if cables else "max τ [kN]",
+            "(c) maximum tension the cables carried" if cables else "(c) maximum cable tension",
             limit=s.tension_max_all * 1e-3,
             limit_label=f"τmax = {sig(s.tension_max_all * 1e-3, 4)} kN",
+            value=(lambda r: float(r.metrics_json["max_cable_tension"])) if cables else None,
         )
         rate_cap = s.max_tension_rate if "mpc" in study.runs else None
         _bar_panel(

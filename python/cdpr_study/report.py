@@ -344,7 +344,8 @@ def _figures_section(study):
         (
             "fig4_metrics",
             "Fig. 4 — comparative metrics",
-            "(a) maximum and (b) RMS translation error, (c) maximum cable tension with τmax, (d) maximum tension rate "
+            "(a) maximum and (b) RMS translation error, (c) maximum cable tension with τmax (with an elastic plant: "
+            "what the cables carried, `max_cable_tension`), (d) maximum tension rate "
             "with the MPC rate cap, (e) maximum over cables of the RMS tension rate, (f) consumed energy.",
         ),
         (

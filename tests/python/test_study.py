@@ -619,6 +619,25 @@ class ElasticPlantTest(StudyTestBase):
         self.assertIn(f"900 of {samples} steps", report)  # bound_steps, in the metrics table
         self.assertIn("the tensions the elastic cables carried, not the commands", report)
 
+    def test_fig4_shows_what_the_cables_carried(self):
+        from cdpr_study import figures
+
+        write_study(self.root, holds_case())
+        for index, name in enumerate(("pid_plus", "smc", "mpc")):
+            update_metrics_json(self.root, name, {"max_cable_tension": TAU_MAX + 1000.0 * index, "min_cable_tension": 50.0})
+        study = data.load_study(self.root)
+        captured = {}
+        original = figures._save
+        figures._save = lambda figure, staging, name: captured.setdefault(name, figure)
+        try:
+            figures.figure_metrics(study, self.root)
+        finally:
+            figures._save = original
+        panel = captured["fig4_metrics"].axes[2]
+        self.assertEqual(panel.get_title(loc="left"), "(c) maximum tension the cables carried")
+        heights = [patch.get_height() for patch in panel.patches]
+        np.testing.assert_allclose(heights, [(TAU_MAX + 1000.0 * i) * 1e-3 for i in range(3)])
+
     def test_fig5_names_a_run_that_stopped_before_its_window(self):
         from cdpr_study import figures
 
