@@ -182,10 +182,11 @@ def figure_errors(study, staging, responses):
         _save(figure, staging, "fig3_errors")
 
 
-def _bar_panel(axis, study, metric, factor, ylabel, title, limit=None, limit_label=None):
+def _bar_panel(axis, study, metric, factor, ylabel, title, limit=None, limit_label=None, value=None):
+    """`value(run)` replaces the metrics.csv column `metric` when given."""
     order = study.controllers
     runs = [study.runs[n] for n in order]
-    values = np.array([r.metrics[metric] * factor for r in runs])
+    values = np.array([(value(r) if value else r.metrics[metric]) * factor for r in runs])
     x = np.arange(len(runs))
     bars = axis.bar(
         x,
@@ -240,15 +241,19 @@ def figure_metrics(study, staging):
         figure, axes = plt.subplots(2, 3, figsize=(12.5, 7.0), constrained_layout=True)
         _bar_panel(axes[0, 0], study, "max_translation_error", 1e3, "max e_trans [mm]", "(a) maximum translation error")
         _bar_panel(axes[0, 1], study, "rms_translation_error", 1e3, "RMS e_trans [mm]", "(b) RMS translation error")
+        # With an elastic plant: what the cables carried (metrics.json's max_cable_tension), which
+        # can be far above the commands and τmax.
+        cables = all(isinstance(r.metrics_json.get("max_cable_tension"), (int, float)) for r in study.runs.values())
         _bar_panel(
             axes[0, 2],
             study,
             "max_tension",
             1e-3,
-            "max τ [kN]",
-            "(c) maximum cable tension",
+            "max cable tension [kN]" if cables else "max τ [kN]",
+            "(c) maximum tension the cables carried" if cables else "(c) maximum cable tension",
             limit=s.tension_max_all * 1e-3,
             limit_label=f"τmax = {sig(s.tension_max_all * 1e-3, 4)} kN",
+            value=(lambda r: float(r.metrics_json["max_cable_tension"])) if cables else None,
         )
         rate_cap = s.max_tension_rate if "mpc" in study.runs else None
         _bar_panel(
@@ -299,7 +304,9 @@ def _padded(lo, hi, fraction=0.08, minimum=1e-6):
 def figure_tensions(study, staging):
     """Fig. 5: one row per controller, the m cable tensions [kN] around the disturbance. Left: the
     tensions on an axis fitted to them (τmin/τmax drawn when in view, else named in the corner), so
-    a 0.3 kN move reads on a 14 kN robot; right: each cable's change since the disturbance starts."""
+    a 0.3 kN move reads on a 14 kN robot; right: each cable's change since the disturbance starts.
+    With an elastic plant these are the tensions the cables carried (cable_tension_i), not the
+    commands: the two differ, and the cables are what can break."""
     s = study.scenario
     order = study.controllers
     lo, hi = tension_window(study)
@@ -321,9 +328,10 @@ def figure_tensions(study, staging):
             run = study.runs[name]
             colour = controller_colour(name, order)
             mask = (run.time >= lo) & (run.time <= hi)
-            window = run.tensions[mask] * 1e-3
+            shown = run.shown_tensions
+            window = shown[mask] * 1e-3
             finite = window[np.isfinite(window)]
-            reference = run.tensions[_reference_index(run, t_ref)] * 1e-3
+            reference = shown[_reference_index(run, t_ref)] * 1e-3
             change = window - reference
             finite_change = change[np.isfinite(change)]
             for col, (values, data) in enumerate(((window, finite), (change, finite_change))):
@@ -338,6 +346,9 @@ def figure_tensions(study, staging):
                         label=f"cable {cable + 1}",
                     )
                 axis.set_xlim(lo, hi)
+                letter = "abcdefghij"[index % 10]
+                if col == 0:  # before any early exit: a run that stopped early keeps its name
+                    axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
                 if not np.any(mask):
                     axis.text(0.5, 0.5, "no samples in this window (run stopped earlier)", transform=axis.transAxes, ha="center")
                     continue
@@ -352,9 +363,7 @@ def figure_tensions(study, staging):
                     if off_view:  # in the title's line, where it cannot hide a tension
                         axis.set_title("off this scale: " + ", ".join(off_view), loc="right", fontsize=8.5,
                                        color=LIMIT_COLOUR)
-                    axis.set_ylabel("tension τ [kN]")
-                    letter = "abcdefghij"[index % 10]
-                    axis.set_title(f"({letter}) {_line_label(run)}", loc="left", color=colour, fontweight="bold")
+                    axis.set_ylabel("cable tension [kN]" if run.cable_tensions is not None else "tension τ [kN]")
                 else:
                     axis.axhline(0.0, color="#555555", lw=0.8)
                     axis.set_ylabel(f"τ − τ(t = {sig(t_ref, 3)} s) [kN]")
@@ -376,8 +385,10 @@ def figure_tensions(study, staging):
             handles.append(Patch(color=DISTURBANCE_COLOUR, alpha=0.45, lw=0))
             labels.append("disturbance")
         figure.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.97), frameon=False)
+        measured = any(study.runs[n].cable_tensions is not None for n in order)
+        what = "Tensions the cables carried (elastic plant)" if measured else "Cable tensions"
         figure.suptitle(
-            f"Cable tensions around the disturbance, scenario {s.name} "
+            f"{what} around the disturbance, scenario {s.name} "
             f"(τmin = {sig(tau_min, 3)} kN, τmax = {sig(tau_max, 3)} kN; each axis fitted to its data)",
             fontsize=12,
         )

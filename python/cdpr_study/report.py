@@ -16,6 +16,8 @@ VERDICT_MARKUP = {
 #: A run is flagged as saturated from this share of its steps on; the same threshold as the
 #: `cdpr: warning:` line of the command line (sim::kSaturatedShareWarning).
 SATURATED_SHARE_WARNING = 0.10
+#: The same for commands on τmax or on the rate cap (sim::kOnLimitShareWarning).
+ON_LIMIT_SHARE_WARNING = 0.01
 
 
 def saturation(run):
@@ -52,6 +54,81 @@ def _saturation_warnings(study):
             "limits instead of following its gains; its numbers describe the limits, not the controller."
         )
     return lines
+
+
+def _count(run, key):
+    value = run.metrics_json.get(key)
+    return value if isinstance(value, int) and not isinstance(value, bool) else None
+
+
+def _limit_steps_text(run, key):
+    """"N of M steps (p %)" for a count of metrics.json (bound_steps, rate_limited_steps, ...)."""
+    steps, samples = _count(run, key), _count(run, "samples")
+    if steps is None or samples is None:
+        return "–"
+    share = steps / samples if samples else 0.0
+    return f"{steps} of {samples} steps ({share * 100:.1f} %)"
+
+
+def _cable_tension_text(study, run):
+    """The largest tension a cable really carried (elastic plant), flagged beyond τmax."""
+    value = run.metrics_json.get("max_cable_tension")
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return "–"
+    tau_max = study.scenario.tension_max_all
+    flag = "⚠ " if value > tau_max else ""
+    return f"{flag}{sig(value, 4)} N" + (f" (τmax {sig(tau_max, 4)} N)" if value > tau_max else "")
+
+
+def _limit_warnings(study):
+    lines = []
+    tau_max = study.scenario.tension_max_all
+    for name in study.controllers:
+        run = study.runs[name]
+        label = controller_label(name)
+        samples = _count(run, "samples")
+        for key, what in (
+            ("tension_max_steps", "sat on τmax"),
+            ("rate_limited_steps", "changed its tensions at its rate cap"),
+        ):
+            steps = _count(run, key)
+            if steps is not None and samples and steps / samples >= ON_LIMIT_SHARE_WARNING:
+                share = steps / samples * 100
+                lines.append(
+                    f"**{label} {what}** in {steps} of {samples} steps ({share:.1f} %; `{key}` in metrics.json): "
+                    "its commands were on a limit without any fallback or clipping."
+                )
+        cable = run.metrics_json.get("max_cable_tension")
+        if isinstance(cable, (int, float)) and not isinstance(cable, bool) and cable > tau_max:
+            lines.append(
+                f"**{label}: the cables carried more than τmax**: max_cable_tension {sig(cable, 4)} N against "
+                f"τmax {sig(tau_max, 4)} N, while its commands stayed within the limits (elastic plant)."
+            )
+    return lines
+
+
+def _measured_section(study):
+    """What the run measured, first, when the scenario is not the paper's setup."""
+    lines = ["## What this run measured", ""]
+    rows = []
+    for name in study.controllers:
+        run = study.runs[name]
+        rows.append(
+            [
+                controller_label(name),
+                "completed" if run.complete else f"⚠ {run.status} at {sig(run.stop_time)} s",
+                sig(run.metrics["max_translation_error"] * 1e3) if "max_translation_error" in run.metrics else "–",
+                sig(run.metrics["rms_translation_error"] * 1e3) if "rms_translation_error" in run.metrics else "–",
+                sig(run.metrics["max_rotation_error"] * 1e3) if "max_rotation_error" in run.metrics else "–",
+                _limit_steps_text(run, "bound_steps"),
+                _limit_steps_text(run, "rate_limited_steps"),
+                _cable_tension_text(study, run),
+            ]
+        )
+    header = ["controller", "run", "max e_trans [mm]", "RMS e_trans [mm]", "max e_rot [mrad]", "on a tension bound",
+              "on the rate cap", "max cable tension"]
+    lines.append(_table(header, rows))
+    return lines + [""]
 
 
 def _missing_response_reason(study, name):
@@ -92,6 +169,18 @@ def _num(value):
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {_num(v)}" for k, v in value.items()) + "}"
     return str(value)
+
+
+def _gain_text(value):
+    """A gain for a human: 6 significant digits (the files keep every digit), a list of equal
+    values once with its count (PID+ gains converted from a response are 8 equal 17-digit numbers)."""
+    if isinstance(value, float) and not value.is_integer():
+        return f"{value:.6g}"
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        if all(v == value[0] for v in value) and len(value) > 1:
+            return f"{_gain_text(value[0])} (each of {len(value)})"
+        return "[" + ", ".join(_gain_text(v) for v in value) + "]"
+    return _num(value)
 
 
 def _bound_text(bound):
@@ -173,7 +262,7 @@ def _scenario_section(study):
         rows = []
         for name, gains in s.controllers.items():
             if isinstance(gains, dict):
-                text = ", ".join(f"{k} = {_num(v)}" for k, v in gains.items())
+                text = ", ".join(f"{k} = {_gain_text(v)}" for k, v in gains.items())
             else:
                 text = _num(gains)
             ran = "yes" if name in study.runs else "no"
@@ -214,6 +303,12 @@ def _metrics_section(study):
         )
     rows.append(status_row)
     rows.append(["saturated steps"] + [_saturation_text(study.runs[name]) for name in order])
+    rows.append(["steps on a tension bound (bound_steps)"] + [_limit_steps_text(study.runs[n], "bound_steps") for n in order])
+    rows.append(
+        ["steps on the rate cap (rate_limited_steps)"] + [_limit_steps_text(study.runs[n], "rate_limited_steps") for n in order]
+    )
+    if any("max_cable_tension" in study.runs[n].metrics_json for n in order):
+        rows.append(["max_cable_tension (elastic plant) [N]"] + [_cable_tension_text(study, study.runs[n]) for n in order])
     for column in study.metrics_columns:
         si, display, factor, description = metric_units(column)
         first = f"{column} [{si}]" if si else column
@@ -249,13 +344,17 @@ def _figures_section(study):
         (
             "fig4_metrics",
             "Fig. 4 — comparative metrics",
-            "(a) maximum and (b) RMS translation error, (c) maximum cable tension with τmax, (d) maximum tension rate "
+            "(a) maximum and (b) RMS translation error, (c) maximum cable tension with τmax (with an elastic plant: "
+            "what the cables carried, `max_cable_tension`), (d) maximum tension rate "
             "with the MPC rate cap, (e) maximum over cables of the RMS tension rate, (f) consumed energy.",
         ),
         (
             "fig5_tensions",
             "Fig. 5 — cable tensions",
-            f"The {s.num_cables} cable tensions [kN] of each controller {window}: left on an axis fitted to them "
+            f"The {s.num_cables} cable tensions [kN] of each controller {window}"
+            + (" (the tensions the elastic cables carried, not the commands)"
+               if any(study.runs[n].cable_tensions is not None for n in study.controllers) else "")
+            + ": left on an axis fitted to them "
             "(τmin and τmax dashed when in view, otherwise named in the corner), right each cable's change since the "
             "disturbance starts.",
         ),
@@ -328,9 +427,11 @@ def _claims_section(study, claims):
     lines = ["## The paper's claims", ""]
     if differences:
         lines += [
-            "This is not the paper's setup (" + "; ".join(differences) + "), so the paper's claims are **not graded**: "
-            "they are statements about its 1000 kg robot with its gains. The table only describes what cdpr measured "
-            "here, claim by claim.",
+            "This is not the paper's setup (" + "; ".join(differences) + "), so the paper's claims that rank the "
+            "controllers are **not graded**: they are statements about its 1000 kg robot with its gains. Claims "
+            + ", ".join(str(n) for n in claim_rules.ROBOT_INDEPENDENT_CLAIMS)
+            + " hold a controller against this scenario's own limits (τmax, the rate cap) and are graded. The table "
+            "describes what cdpr measured here, claim by claim.",
             "",
         ]
     else:
@@ -345,8 +446,10 @@ def _claims_section(study, claims):
     lines.append(_table(["#", "claim of the paper", "measured by cdpr", "verdict"], rows))
     counts = {v: sum(c.verdict == v for c in claims) for v in VERDICT_MARKUP}
     if differences:
-        summary = "Summary: not graded (not the paper's setup)" + (
-            f"; {counts[claim_rules.NOT_APPLICABLE]} of {len(claims)} not applicable." if counts[claim_rules.NOT_APPLICABLE] else "."
+        summary = (
+            f"Summary: {counts[claim_rules.NOT_GRADED]} of {len(claims)} not graded (not the paper's setup); of the "
+            f"others {counts[claim_rules.HOLDS]} hold, {counts[claim_rules.FAILS]} do not hold, "
+            f"{counts[claim_rules.NOT_APPLICABLE]} not applicable."
         )
     else:
         summary = (
@@ -368,7 +471,7 @@ def render_report(study, responses, claims, warnings):
         "",
     ]
     incomplete = [n for n in study.controllers if not study.runs[n].complete]
-    warnings = _saturation_warnings(study) + list(warnings)
+    warnings = _saturation_warnings(study) + _limit_warnings(study) + list(warnings)
     if incomplete or warnings:
         lines += ["## ⚠ Warnings", ""]
         for name in incomplete:
@@ -379,6 +482,8 @@ def render_report(study, responses, claims, warnings):
             )
         lines += [f"- {w}" for w in warnings]
         lines.append("")
+    if claim_rules.paper_setup_differences(s, study.controllers):
+        lines += _measured_section(study)  # another robot: what it measured comes first
     lines += _scenario_section(study) + [""]
     lines += _metrics_section(study) + [""]
     lines += _figures_section(study)

@@ -16,6 +16,7 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/campaign_file.hpp"
+#include "cdpr/io/csv.hpp"
 
 namespace cdpr::campaign {
 namespace fs = std::filesystem;
@@ -178,7 +179,7 @@ void ResultsStore::append(const RunResult& result, const std::string& worker) {
   const std::string timing_path = dir_ + "/timing.csv";
   write_all(timing_fd_,
             std::to_string(result.run) + "," + io::shortest_number(result.wall_seconds) + "," +
-                io::shortest_number(result.cpu_seconds) + "," + worker + "\n",
+                io::shortest_number(result.cpu_seconds) + "," + io::csv_field_one_line(worker) + "\n",
             timing_path);
   if (::fdatasync(timing_fd_) != 0) throw Error(timing_path + ": fdatasync failed");
   write_all(runs_fd_, result.row + "\n", runs_path());

@@ -531,8 +531,14 @@ class UserFacingReportTest(StudyTestBase):
         report = self.run_ok(self.root)
         rows = claim_rows(report)
         self.assertEqual(len(rows), 7)
-        self.assertEqual({verdict for _, verdict in rows.values()}, {"not graded"})
+        # The rankings of the controllers are the paper robot's; claims 3 and 4 hold a controller
+        # against this scenario's own τmax and rate cap, and are graded on any robot.
+        self.assertEqual({rows[n][1] for n in (1, 2, 5, 6, 7)}, {"not graded"})
+        for n in (3, 4):
+            self.assertIn(rows[n][1], {"holds", "does not hold"})
         self.assertIn("mass 91 kg where the paper's is 1000 kg", report)
+        # What the run measured leads the report, before the scenario and the claims.
+        self.assertLess(report.index("## What this run measured"), report.index("## Scenario"))
         self.assertNotIn("claims hold", report)
         # The measured numbers are still described.
         self.assertIn("max_translation_error", rows[1][0])
@@ -546,7 +552,8 @@ class UserFacingReportTest(StudyTestBase):
         }
         write_study(self.root, holds_case(), scenario_overrides={"controllers": controllers})
         report = self.run_ok(self.root)
-        self.assertEqual({verdict for _, verdict in claim_rows(report).values()}, {"not graded"})
+        rows = claim_rows(report)
+        self.assertEqual({rows[n][1] for n in (1, 2, 5, 6, 7)}, {"not graded"})
         self.assertIn("MPC gains (offset_free, estimator) differ from the paper's", report)
 
     def test_saturated_run_is_flagged_beside_the_controller(self):
@@ -572,6 +579,110 @@ class UserFacingReportTest(StudyTestBase):
         report = self.run_ok(self.root)
         self.assertNotIn("stopped before", report)
         self.assertIn("after the run's end at 4", report)
+
+
+class ElasticPlantTest(StudyTestBase):
+    """With an elastic plant the cables carry what the commands do not say (the issue: 0.76-2.35 kN
+    in the cables, figures and report showing commands <= 200 N)."""
+
+    def _add_cable_tensions(self, name, extra):
+        """Appends cable_tension_i = tension_i + extra to NAME/timeseries.csv, as cdpr writes them."""
+        path = os.path.join(self.root, name, "timeseries.csv")
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+        header = rows[0]
+        first = header.index("tension_1")
+        rows[0] = header + [f"cable_tension_{i}" for i in range(1, NUM_CABLES + 1)]
+        for row in rows[1:]:
+            row += [repr(float(row[first + i]) + extra) for i in range(NUM_CABLES)]
+        with open(path, "w", newline="") as handle:
+            csv.writer(handle).writerows(rows)
+
+    def test_the_cables_real_tensions_are_read_shown_and_flagged(self):
+        write_study(self.root, holds_case())
+        self._add_cable_tensions("mpc", 2000.0)
+        samples = int(round(DURATION / PERIOD)) + 1
+        update_metrics_json(self.root, "mpc", {"max_cable_tension": TAU_MAX + 1500.0, "min_cable_tension": 2100.0,
+                                                "samples": samples, "bound_steps": 900, "tension_max_steps": 300,
+                                                "rate_limited_steps": 40})
+        study = data.load_study(self.root)
+        mpc = study.runs["mpc"]
+        self.assertIsNotNone(mpc.cable_tensions)
+        np.testing.assert_allclose(mpc.shown_tensions, mpc.tensions + 2000.0)
+        self.assertIsNone(study.runs["smc"].cable_tensions)
+        self.assertIs(study.runs["smc"].shown_tensions, study.runs["smc"].tensions)
+        report = self.run_ok(self.root)
+        self.assertIn("max_cable_tension (elastic plant)", report)
+        self.assertIn("the cables carried more than τmax", report)
+        self.assertIn(f"**MPC sat on τmax** in 300 of {samples} steps", report)
+        self.assertIn(f"**MPC changed its tensions at its rate cap** in 40 of {samples} steps", report)
+        self.assertIn(f"900 of {samples} steps", report)  # bound_steps, in the metrics table
+        self.assertIn("the tensions the elastic cables carried, not the commands", report)
+
+    def test_fig4_shows_what_the_cables_carried(self):
+        from cdpr_study import figures
+
+        write_study(self.root, holds_case())
+        for index, name in enumerate(("pid_plus", "smc", "mpc")):
+            update_metrics_json(self.root, name, {"max_cable_tension": TAU_MAX + 1000.0 * index, "min_cable_tension": 50.0})
+        study = data.load_study(self.root)
+        captured = {}
+        original = figures._save
+        figures._save = lambda figure, staging, name: captured.setdefault(name, figure)
+        try:
+            figures.figure_metrics(study, self.root)
+        finally:
+            figures._save = original
+        panel = captured["fig4_metrics"].axes[2]
+        self.assertEqual(panel.get_title(loc="left"), "(c) maximum tension the cables carried")
+        heights = [patch.get_height() for patch in panel.patches]
+        np.testing.assert_allclose(heights, [(TAU_MAX + 1000.0 * i) * 1e-3 for i in range(3)])
+
+    def test_fig5_names_a_run_that_stopped_before_its_window(self):
+        from cdpr_study import figures
+
+        specs = holds_case()
+        specs["pid_plus"]["stop_after"] = 0.5  # long before the disturbance's window
+        write_study(self.root, specs, complete={"pid_plus": False})
+        study = data.load_study(self.root)
+        captured = {}
+        original = figures._save
+        figures._save = lambda figure, staging, name: captured.setdefault(name, figure)
+        try:
+            figures.figure_tensions(study, self.root)
+        finally:
+            figures._save = original
+        axes = captured["fig5_tensions"].axes
+        titles = [axis.get_title(loc="left") for axis in axes]
+        self.assertTrue(any(t.startswith("(a) PID+") for t in titles), titles)
+
+
+class HumanNumbersAndColoursTest(unittest.TestCase):
+    def test_gains_read_in_six_digits_and_equal_lists_once(self):
+        from cdpr_study import report
+
+        # PID+ gains converted from a response: 8 copies of a 17-digit value.
+        self.assertEqual(report._gain_text([16916.911964976898] * 8), "16916.9 (each of 8)")
+        self.assertEqual(report._gain_text([1.0e-2, 2.5]), "[0.01, 2.5]")
+        self.assertEqual(report._gain_text(71400.0), "71400")  # the paper's gains stay as written
+        self.assertEqual(report._gain_text(6.0e9), "6000000000")
+
+    def test_campaign_figures_colour_controllers_as_compare_does(self):
+        from cdpr_study import campaign
+        from cdpr_study.units import controller_colour
+
+        from cdpr_study.units import set_controller_labels
+
+        # What `cdpr compare` gets from scenario.json, `cdpr campaign` hands over in the environment.
+        registry = campaign.registry_from_environment(
+            {campaign.REGISTRY_VARIABLE: "pid_plus\tPID+\nsmc\tSMC\nmpc\tMPC\n"})
+        self.assertEqual(registry, {"pid_plus": "PID+", "smc": "SMC", "mpc": "MPC"})
+        set_controller_labels(registry)
+        compare_colours = {c: controller_colour(c, list(registry)) for c in registry}
+        # A campaign of SMC alone, or in another order, keeps compare's colour for each controller.
+        self.assertEqual(campaign.colours(["smc"]), [compare_colours["smc"]])
+        self.assertEqual(campaign.colours(["mpc", "pid_plus"]), [compare_colours["mpc"], compare_colours["pid_plus"]])
+        self.assertIn("bound_steps", campaign.FIXED)  # a new runs.csv column, not a varied quantity
 
 
 class BadInputTest(StudyTestBase):
