@@ -85,7 +85,7 @@ RunResult execute_run(const io::Campaign& campaign, std::size_t run, io::RunOutp
     if (output) *output = std::move(out);
   } catch (const PreflightRefusal& refusal) {
     for (std::size_t i = 0; i < std::size(kMetricColumns); ++i) row += ",";
-    row += ",refused,,,," + csv_cell(refusal.what());
+    row += ",refused,,,," + csv_cell(refusal.what()) + ",,";
     result.failed = result.refused = true;
   } catch (const std::exception& e) {
     // A run that cannot be built or run is a row of its own, not the end of the campaign.
