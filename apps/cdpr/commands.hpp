@@ -1,6 +1,7 @@
 #pragma once
 // The cdpr subcommands. Each returns the process exit status; errors propagate as exceptions and
 // main() turns them into one line on stderr.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,7 @@ struct WorkspaceArgs {
   double angle_step = 0.0;              // rad, of orientation_box
   std::vector<double> external_wrench_min, external_wrench_max;  // N, N·m
   double moment_length = 1.0;                                    // m
+  std::optional<double> clearance;  // m: the interference criterion (--clearance D)
   int threads = 0;
   bool figures = true;
   bool quiet = false;

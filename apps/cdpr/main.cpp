@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
       ->expected(6);
   cmd_ws->add_option("--moment-length", workspace.moment_length,
                      "moments are divided by it (m), default 1");
+  cmd_ws->add_option("--clearance", workspace.clearance,
+                     "m: a pose counts as feasible only if no two cables come closer (adds the "
+                     "min_cable_clearance column)");
   cmd_ws->add_option("--threads", workspace.threads, "threads (0: all cores)");
   cmd_ws->add_option("--out", workspace.out, "output folder")->required();
   cmd_ws->add_flag("--quiet", workspace.quiet, "no summary line on stderr");

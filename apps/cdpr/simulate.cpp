@@ -15,8 +15,10 @@ namespace cdpr::cli {
 
 bool preflight_allows_run(const io::Scenario& scenario, const std::string& scenario_file,
                           bool force) {
-  const analysis::PreflightReport report =
-      analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
+  analysis::PreflightSettings settings;
+  settings.min_cable_clearance = scenario.clearance;
+  const analysis::PreflightReport report = analysis::preflight(
+      *scenario.robot, *scenario.make_reference(), scenario.tension, settings);
   const std::string line = report.summary();
   switch (report.verdict) {
     case analysis::PreflightVerdict::ok:

@@ -89,6 +89,12 @@ int run_workspace(const WorkspaceArgs& args) {
               format_number(settings.margin.external_wrench_max[k]) + " in every component");
   if (args.threads < 0)
     throw InputError("--threads", std::to_string(args.threads), "0 (all) or more");
+  if (args.clearance) {
+    if (!(*args.clearance >= 0.0) || !std::isfinite(*args.clearance))
+      throw InputError("--clearance", format_number(*args.clearance),
+                       "a finite distance >= 0 (m)");
+    settings.min_cable_clearance = *args.clearance;
+  }
 
   const model::RobotModel robot = io::load_robot(args.robot);
   const auto start = std::chrono::steady_clock::now();

@@ -9,6 +9,7 @@
 
 #include "cdpr/analysis/capacity_margin.hpp"
 #include "cdpr/core/error.hpp"
+#include "cdpr/model/cable_interference.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/qp/dense_solver.hpp"
@@ -40,6 +41,8 @@ std::string_view to_string(PreflightFailure failure) {
       return "euler_singularity";
     case PreflightFailure::wrench_infeasible:
       return "wrench_infeasible";
+    case PreflightFailure::cable_interference:
+      return "cable_interference";
   }
   return "unknown";
 }
@@ -125,7 +128,8 @@ void validate(const PreflightSettings& s) {
     throw ArgumentError("preflight: sample_period must be positive and finite");
   if (s.max_samples < 2) throw ArgumentError("preflight: max_samples must be at least 2");
   if (!non_negative(s.min_cable_length) || !non_negative(s.min_cos_pitch) ||
-      !non_negative(s.thin_margin_fraction) || !positive(s.wrench_tolerance))
+      !non_negative(s.thin_margin_fraction) || !positive(s.wrench_tolerance) ||
+      !non_negative(s.min_cable_clearance))
     throw ArgumentError("preflight: thresholds must be finite and non-negative");
 }
 
@@ -177,6 +181,7 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
   report.capacity_margin = kInf;
   report.min_norm_headroom = kInf;
   report.min_cable_length = kInf;
+  report.min_cable_clearance = kInf;
 
   // Sample times 0, dt, 2dt, … and the end point; a long reference gets a coarser step.
   const double steps_wanted = std::ceil(duration / settings.sample_period);
@@ -203,6 +208,10 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
     report.failure_reason = std::move(reason);
     return report;
   };
+
+  // The side of every pair of cables at the previous sample, to catch crossings between samples.
+  std::vector<model::CablePairSide> previous_sides(static_cast<std::size_t>(m * (m - 1) / 2));
+  bool have_previous_sides = false;
 
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(steps) + 1);
@@ -236,9 +245,21 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
     // Cable lengths, computed here so that a zero length is a finding, not an exception.
     const model::PlatformPose pose{ref.pose.head<3>(), ref.rotation};
     for (int i = 0; i < m; ++i) {
-      const Vector3 cable_vector = model.anchors_world().col(i) - pose.position_world -
-                                   pose.rotation * model.attachments_platform().col(i);
-      const double length = cable_vector.norm();
+      double length = 0.0;
+      if (model.pulley_radii()[i] > 0.0) {
+        // Over a pulley: the straight part from the leaving point; undefined inside the pulley.
+        const Vector3 attachment =
+            pose.position_world + pose.rotation * model.attachments_platform().col(i);
+        model::PulleyWrap wrap;
+        length = model::wrap_pulley(model.anchors_world().col(i), model.pulley_axes_world().col(i),
+                                    model.pulley_radii()[i], attachment, wrap)
+                     ? wrap.straight_length
+                     : 0.0;
+      } else {
+        const Vector3 cable_vector = model.anchors_world().col(i) - pose.position_world -
+                                     pose.rotation * model.attachments_platform().col(i);
+        length = cable_vector.norm();
+      }
       report.min_cable_length = std::min(report.min_cable_length, length);
       if (!(length > settings.min_cable_length))
         return refuse(PreflightFailure::cable_length, t, ref.pose, i,
@@ -247,8 +268,41 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
                           " m): its attachment point reaches its drawing point");
     }
 
-    // Static wrench feasibility, with the distributor the controllers use: W τ = −g.
     model::compute_cable_state(model, pose, cables);
+    // Interference: the closest pair now, and any pair whose cables passed through each other
+    // since the previous sample.
+    const model::CableClearance clearance = model::min_cable_clearance(cables, pose);
+    if (clearance.distance < report.min_cable_clearance) {
+      report.min_cable_clearance = clearance.distance;
+      report.closest_cables[0] = clearance.first;
+      report.closest_cables[1] = clearance.second;
+      report.min_cable_clearance_time = t;
+    }
+    const auto interference = [&](int i, int j, const std::string& what) {
+      report.failure_other_cable = j;
+      return refuse(PreflightFailure::cable_interference, t, ref.pose, i,
+                    cable_name(i) + " and " + cable_name(j) + " " + what);
+    };
+    std::size_t pair = 0;
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j, ++pair) {
+        if (model::cables_share_end(cables, pose, i, j)) continue;
+        const model::CablePairSide side = model::cable_pair_side(cables, pose, i, j);
+        model::CablePairSide& before = previous_sides[pair];
+        if (side.side == 0) continue;  // touching or parallel now: keep the last side seen
+        if (have_previous_sides && side.interior && before.interior && before.side == -side.side)
+          return interference(i, j, "cross each other (they passed through each other since the "
+                                    "previous sample)");
+        before = side;
+      }
+    have_previous_sides = true;
+    if (clearance.first >= 0 && clearance.distance < settings.min_cable_clearance)
+      return interference(clearance.first, clearance.second,
+                          "come " + short_number(clearance.distance) +
+                              " m close (needs a clearance of at least " +
+                              short_number(settings.min_cable_clearance) + " m)");
+
+    // Static wrench feasibility, with the distributor the controllers use: W τ = −g.
     model::compute_mass_and_gravity(model, pose, dynamics);
     const Vector6 holding_wrench = -dynamics.gravity_wrench;
     if (!holding_wrench.allFinite())  // m·g overflows for absurd masses (1e308 kg)

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/model/cable_interference.hpp"
 #include "cdpr/model/dynamics.hpp"
 
 namespace cdpr::analysis {
@@ -27,7 +28,7 @@ void analyse_block(const model::RobotModel& model, const WorkspaceGrid& grid,
     try {
       model::compute_cable_state(model, pose, data.cables);
     } catch (const ArgumentError&) {  // a cable of zero length: W is undefined there
-      point = {false, -std::numeric_limits<double>::infinity(), kNaN, kNaN};
+      point = {false, -std::numeric_limits<double>::infinity(), kNaN, kNaN, kNaN};
       continue;
     }
     model::compute_mass_and_gravity(model, pose, dynamics);
@@ -40,6 +41,10 @@ void analyse_block(const model::RobotModel& model, const WorkspaceGrid& grid,
       distributor.solve(data.cables.wrench_matrix, -dynamics.gravity_wrench, tensions);
       point.min_static_tension = tensions.minCoeff();
       point.max_static_tension = tensions.maxCoeff();
+    }
+    if (settings.min_cable_clearance) {
+      point.cable_clearance = model::min_cable_clearance(data.cables, pose).distance;
+      point.feasible = point.feasible && point.cable_clearance >= *settings.min_cable_clearance;
     }
   }
 }
@@ -85,6 +90,9 @@ WorkspaceResult analyse_workspace(const model::RobotModel& model, const Workspac
                                   const WorkspaceSettings& settings) {
   validate(settings.margin);
   validate(grid, settings.max_poses);
+  if (settings.min_cable_clearance &&
+      !(*settings.min_cable_clearance >= 0.0 && std::isfinite(*settings.min_cable_clearance)))
+    throw ArgumentError("workspace: the minimum cable clearance must be finite and >= 0");
   WorkspaceResult result;
   result.grid = grid;
   const long long n = grid.size();
@@ -121,6 +129,16 @@ WorkspaceResult analyse_workspace(const model::RobotModel& model, const Workspac
                        p.capacity_margin < margin(result.smallest_feasible_margin)))
       result.smallest_feasible_margin = i;
   }
+
+  // Positions run fastest in the pose index (x, y, z before the angles): position = index mod
+  // positions. A position counts when every one of its orientations is feasible.
+  result.positions = 1;
+  for (int k = 0; k < 3; ++k) result.positions *= grid.axes[static_cast<std::size_t>(k)].count();
+  std::vector<char> all_feasible(static_cast<std::size_t>(result.positions), 1);
+  for (long long i = 0; i < n; ++i)
+    if (!result.points[static_cast<std::size_t>(i)].feasible)
+      all_feasible[static_cast<std::size_t>(i % result.positions)] = 0;
+  result.feasible_positions = std::count(all_feasible.begin(), all_feasible.end(), 1);
   return result;
 }
 

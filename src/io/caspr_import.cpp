@@ -268,20 +268,45 @@ std::vector<model::CableDescription> read_cables(const std::string& text, const 
         required_child(c, "attachments", where, "an <attachments> element");
     const Where attachments_where{file, where.path + "/attachments"};
     std::vector<const XMLElement*> points;
+    const XMLElement* pulley = nullptr;
     for (const XMLElement* a = attachments->FirstChildElement(); a != nullptr;
          a = a->NextSiblingElement()) {
+      // A swivel pulley on the base replaces the link-0 point: its fixed_location is where the
+      // cable enters it (CASPR's BaseRotatingPulleyAttachment, the same geometry as cdpr's).
+      if (std::strcmp(a->Name(), "base_rotating_pulley") == 0 && pulley == nullptr &&
+          points.empty()) {
+        pulley = a;
+        continue;
+      }
       if (std::strcmp(a->Name(), "attachment") != 0)
         refuse({file, attachments_where.path + "/" + a->Name()}, a,
                "a <" + std::string(a->Name()) + ">",
-               "plain <attachment> points: cdpr models straight cables, no pulleys");
+               "plain <attachment> points, or one <base_rotating_pulley> first: cdpr models "
+               "straight cables over at most one swivel pulley");
       points.push_back(a);
     }
-    if (points.size() != 2)
-      refuse(attachments_where, points.size() > 2 ? points[2] : attachments,
-             std::to_string(points.size()) + " attachment points",
-             "exactly 2 (a drawing point on link 0, an attachment point on link 1): no routing");
+    const std::size_t wanted = pulley != nullptr ? 1 : 2;
+    if (points.size() != wanted)
+      refuse(attachments_where, points.size() > wanted ? points[wanted] : attachments,
+             std::to_string(points.size()) + " attachment points" +
+                 (pulley != nullptr ? " after a <base_rotating_pulley>" : ""),
+             pulley != nullptr ? "exactly 1 (an attachment point on link 1): no routing"
+                               : "exactly 2 (a drawing point on link 0, an attachment point on "
+                                 "link 1): no routing");
     bool have_anchor = false, have_attachment = false;
-    for (std::size_t k = 0; k < 2; ++k) {
+    if (pulley != nullptr) {
+      const Where pulley_where{file, attachments_where.path + "/base_rotating_pulley"};
+      model::PulleyDescription p;
+      cable.anchor_world = vector_child(pulley, "fixed_location", pulley_where, "m");
+      p.radius = number_child(pulley, "pulley_radius", pulley_where, "m");
+      if (!(p.radius > 0.0))  // 0 would read as "no pulley"
+        refuse({file, pulley_where.path + "/pulley_radius"}, pulley->FirstChildElement("pulley_radius"),
+               format_number(p.radius), "a radius > 0 (m)");
+      p.axis_world = vector_child(pulley, "cable_entry_vector", pulley_where, "a direction");
+      cable.pulley = p;
+      have_anchor = true;
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) {
       const Where point_where{
           file, attachments_where.path + "/attachment[" + std::to_string(k + 1) + "]"};
       const double link = number_child(points[k], "link", point_where, "link number");

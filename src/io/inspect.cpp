@@ -5,6 +5,7 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
+#include "cdpr/model/cable_interference.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
@@ -52,6 +53,14 @@ std::string inspect_json(const model::RobotModel& robot, const PoseVector& x) {
   for (Eigen::Index i = 0; i < robot.num_cables(); ++i) {
     const Vector3 cable = robot.anchors_world().col(i) - pose.position_world -
                           pose.rotation * robot.attachments_platform().col(i);
+    model::PulleyWrap wrap;
+    if (robot.pulley_radii()[i] > 0.0 &&
+        !model::wrap_pulley(robot.anchors_world().col(i), robot.pulley_axes_world().col(i),
+                            robot.pulley_radii()[i], robot.anchors_world().col(i) - cable, wrap))
+      throw InputError("pose", pose_text(x),
+                       "a pose where every cable's attachment is outside its pulley (cable " +
+                           std::to_string(i + 1) + " of " + std::to_string(robot.num_cables()) +
+                           " has its attachment on or inside its pulley's circle there)");
     if (!(cable.norm() > kZeroCableLength_m))
       throw InputError("pose", pose_text(x),
                        "a pose where every cable has a positive length (cable " +
@@ -82,6 +91,19 @@ std::string inspect_json(const model::RobotModel& robot, const PoseVector& x) {
   j["unit_vectors"] = rows(cables.unit_vectors);
   const RpyRateMap rate_map = rpy_rates_from_angular_velocity(x.tail<3>());
   j["euler_singular"] = rate_map.singular;
+  // Interference: the closest two cable segments (pairs sharing an end point left out).
+  const model::CableClearance clearance = model::min_cable_clearance(cables, pose);
+  if (clearance.first >= 0) {
+    j["min_cable_clearance"] = clearance.distance;
+    j["closest_cables"] = {clearance.first + 1, clearance.second + 1};
+  } else {
+    j["min_cable_clearance"] = nullptr;
+    j["closest_cables"] = nullptr;
+  }
+  if (robot.has_pulleys()) {
+    j["leaving_points"] = rows(cables.leaving_points_world.transpose());
+    j["wrap_angles"] = list(cables.wrap_angles);
+  }
   return j.dump(2);
 }
 

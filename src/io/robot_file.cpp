@@ -106,7 +106,7 @@ model::RobotDescription parse_root(const YAML::Node& root, const std::string& fi
   for (std::size_t i = 0; i < cables.size(); ++i) {
     const std::string path = index_path("cables", i);
     const YAML::Node cable = cables[i];
-    check_keys(cable, {"anchor", "attachment", "tension"}, path, file);
+    check_keys(cable, {"anchor", "attachment", "tension", "pulley"}, path, file);
     lines.note(path, cable);
     model::CableDescription c;
     const YAML::Node anchor =
@@ -117,6 +117,22 @@ model::RobotDescription parse_root(const YAML::Node& root, const std::string& fi
         require(cable, "attachment", path, file, "a list of 3 finite numbers (m)");
     c.attachment_platform = read_vector3(attachment, child_path(path, "attachment"), file);
     lines.note(child_path(path, "attachment"), attachment);
+    if (const YAML::Node pulley = optional(cable, "pulley"); pulley.IsDefined()) {
+      const std::string pulley_path = child_path(path, "pulley");
+      require_map(pulley, pulley_path, file, {"radius", "axis"});
+      check_keys(pulley, {"radius", "axis"}, pulley_path, file);
+      model::PulleyDescription p;
+      const YAML::Node radius =
+          require(pulley, "radius", pulley_path, file, "a finite number > 0 (m)");
+      p.radius =
+          read_number_at_least(radius, child_path(pulley_path, "radius"), file, 0.0, true, "m");
+      lines.note(child_path(pulley_path, "radius"), radius);
+      const YAML::Node axis = require(pulley, "axis", pulley_path, file,
+                                      "a list of 3 finite numbers (the entering cable's direction)");
+      p.axis_world = read_vector3(axis, child_path(pulley_path, "axis"), file);
+      lines.note(child_path(pulley_path, "axis"), axis);
+      c.pulley = p;
+    }
 
     TensionLimits own;
     if (const YAML::Node t = optional(cable, "tension"); t.IsDefined())

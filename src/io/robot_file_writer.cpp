@@ -59,6 +59,9 @@ std::string robot_file_yaml(const model::RobotDescription& robot, const std::str
     out += "  - {anchor: " + vector_text(c.anchor_world) +
            ", attachment: " + vector_text(c.attachment_platform);
     if (!shared) out += ", tension: " + limits_text(c.tension_min, c.tension_max);
+    if (c.has_pulley())
+      out += ", pulley: {radius: " + format_number(c.pulley.radius) +
+             ", axis: " + vector_text(c.pulley.axis_world) + "}";
     out += "}\n";
   }
   return out;

@@ -343,7 +343,7 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
                      1);
   check_keys(root,
              {"robot", "control_period", "trajectory", "disturbances", "controllers",
-              "tension_distribution", "divergence", "plant"},
+              "tension_distribution", "divergence", "plant", "clearance"},
              "", file);
   Scenario sc;
   sc.path = file;
@@ -380,6 +380,8 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   if (const YAML::Node d = optional(root, "divergence"); d.IsDefined())
     read_divergence(d, sc.simulation, file);
 
+  if (const YAML::Node c = optional(root, "clearance"); c.IsDefined())
+    sc.clearance = read_number_at_least(c, "clearance", file, 0.0, false, "m");
   if (const YAML::Node t = optional(root, "tension_distribution"); t.IsDefined()) {
     check_keys(t, {"wrench_weights"}, "tension_distribution", file);
     const YAML::Node w = require(t, "wrench_weights", "tension_distribution", file,

@@ -15,11 +15,20 @@ namespace cdpr::io {
 namespace fs = std::filesystem;
 namespace {
 
-//! Feasible poses × the volume of one position cell (m³): the contract's feasible × S³.
+//! True when the grid varies some angle: each position then carries several orientations.
+bool orientation_grid(const analysis::WorkspaceResult& result) {
+  return static_cast<long long>(result.points.size()) > result.positions;
+}
+
+//! The volume of the feasible positions (m³): feasible poses × S³ without an orientation grid
+//! (the contract's feasible × S³), else positions feasible in every orientation × S³ (counting
+//! poses would add orientations up as if they were volume).
 double feasible_volume(const analysis::WorkspaceResult& result) {
   double cell = 1.0;
   for (int k = 0; k < 3; ++k) cell *= result.grid.axes[static_cast<std::size_t>(k)].step;
-  return static_cast<double>(result.feasible) * cell;
+  return static_cast<double>(orientation_grid(result) ? result.feasible_positions
+                                                      : result.feasible) *
+         cell;
 }
 
 nlohmann::ordered_json pose_json(const PoseVector& x) {
@@ -43,10 +52,11 @@ std::string pose_text(const PoseVector& x) {
 
 }  // namespace
 
-std::string workspace_csv(const analysis::WorkspaceResult& result) {
+std::string workspace_csv(const analysis::WorkspaceResult& result, bool clearance_column) {
   std::string out;
   out.reserve(result.points.size() * 120 + 128);
-  out += "x,y,z,roll,pitch,yaw,feasible,capacity_margin,min_static_tension,max_static_tension\n";
+  out += "x,y,z,roll,pitch,yaw,feasible,capacity_margin,min_static_tension,max_static_tension";
+  out += clearance_column ? ",min_cable_clearance\n" : "\n";
   for (std::size_t i = 0; i < result.points.size(); ++i) {
     const PoseVector x = result.grid.pose(static_cast<long long>(i));
     const analysis::WorkspacePoint& p = result.points[i];
@@ -57,6 +67,10 @@ std::string workspace_csv(const analysis::WorkspaceResult& result) {
     detail::append_shortest(out, p.min_static_tension);
     out += ',';
     detail::append_shortest(out, p.max_static_tension);
+    if (clearance_column) {
+      out += ',';
+      detail::append_shortest(out, p.cable_clearance);
+    }
     out += '\n';
   }
   return out;
@@ -71,6 +85,12 @@ std::string workspace_summary_json(const WorkspaceRun& run) {
   j["feasible_fraction"] =
       poses > 0 ? static_cast<double>(r.feasible) / static_cast<double>(poses) : 0.0;
   j["volume"] = feasible_volume(r);
+  if (orientation_grid(r)) {
+    j["positions"] = r.positions;
+    j["feasible_positions"] = r.feasible_positions;
+    j["orientations_per_position"] = poses / std::max(1LL, r.positions);
+  }
+  if (run.settings.min_cable_clearance) j["min_cable_clearance"] = *run.settings.min_cable_clearance;
   j["robot"] = run.robot->name();
   j["robot_file"] = run.robot_file;
   static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
@@ -106,6 +126,23 @@ std::string workspace_report_md(const WorkspaceRun& run) {
       poses > 0 ? 100.0 * static_cast<double>(r.feasible) / static_cast<double>(poses) : 0.0,
       feasible_volume(r));
   md += line;
+  if (orientation_grid(r)) {
+    // The volume counts positions, the share counts orientations: one number each.
+    std::snprintf(line, sizeof line,
+                  "- Positions: %lld; feasible in every one of their %lld orientations: %lld "
+                  "(the volume above); feasible orientations: %.1f %% of the poses.\n",
+                  r.positions, poses / std::max(1LL, r.positions), r.feasible_positions,
+                  poses > 0 ? 100.0 * static_cast<double>(r.feasible) / static_cast<double>(poses)
+                            : 0.0);
+    md += line;
+  }
+  if (run.settings.min_cable_clearance) {
+    std::snprintf(line, sizeof line,
+                  "- Interference: a pose counts as feasible only where no two cables come "
+                  "closer than %.4g m.\n",
+                  *run.settings.min_cable_clearance);
+    md += line;
+  }
   const bool external = !run.settings.margin.external_wrench_min.isZero() ||
                         !run.settings.margin.external_wrench_max.isZero();
   std::snprintf(line, sizeof line,
@@ -151,7 +188,8 @@ void write_workspace(const std::string& dir, const WorkspaceRun& run) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the output folder (" + ec.message() + ")");
-  write_file_atomic((fs::path(dir) / "workspace.csv").string(), workspace_csv(run.result));
+  write_file_atomic((fs::path(dir) / "workspace.csv").string(),
+                    workspace_csv(run.result, run.settings.min_cable_clearance.has_value()));
   write_file_atomic((fs::path(dir) / "summary.json").string(), workspace_summary_json(run));
   write_file_atomic((fs::path(dir) / "report.md").string(), workspace_report_md(run));
 }

@@ -79,6 +79,15 @@ void validate(const RobotDescription& d) {
     if (!std::isfinite(c.tension_max) || !(c.tension_max > c.tension_min))
       throw InputError(cable_field(i, "tension.max"), format_number(c.tension_max),
                        "a finite number > tension.min = " + format_number(c.tension_min) + " (N)");
+    if (c.has_pulley()) {
+      if (!std::isfinite(c.pulley.radius) || !(c.pulley.radius > 0.0))
+        throw InputError(cable_field(i, "pulley.radius"), format_number(c.pulley.radius),
+                         "a finite number > 0 (m)");
+      check_finite_vector(c.pulley.axis_world, cable_field(i, "pulley.axis"));
+      if (!(c.pulley.axis_world.norm() > 0.0))
+        throw InputError(cable_field(i, "pulley.axis"), format_vector(c.pulley.axis_world),
+                         "a non-zero direction (the cable's direction entering the pulley)");
+    }
   }
 }
 
@@ -91,12 +100,19 @@ RobotModel::RobotModel(RobotDescription description) : description_(std::move(de
   attachments_platform_.resize(3, m);
   tension_min_.resize(m);
   tension_max_.resize(m);
+  pulley_radii_.setZero(m);
+  pulley_axes_world_.setZero(3, m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const CableDescription& c = description_.cables[static_cast<std::size_t>(i)];
     anchors_world_.col(i) = c.anchor_world;
     attachments_platform_.col(i) = c.attachment_platform;
     tension_min_[i] = c.tension_min;
     tension_max_[i] = c.tension_max;
+    if (c.has_pulley()) {
+      has_pulleys_ = true;
+      pulley_radii_[i] = c.pulley.radius;
+      pulley_axes_world_.col(i) = c.pulley.axis_world.normalized();
+    }
   }
 }
 

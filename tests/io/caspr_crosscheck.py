@@ -6,7 +6,10 @@ point in the base frame, the link-1 attachment is in the joint frame (attachment
 or from the CoM ("com"); `inertia ref="joint"` is moved to the CoM by the parallel-axis theorem;
 the SPATIAL_EULER_XYZ pose q = [x y z a b g] has R = Rx(a) Ry(b) Rz(g). At seeded random CASPR
 poses, the lengths, wrench matrix W, mass matrix M and gravity wrench g computed here must equal
-what `cdpr inspect` prints for the imported robot file, to 1e-9.
+what `cdpr inspect` prints for the imported robot file, to 1e-9. A `base_rotating_pulley` (CAROCA's
+set `with_rotating_pulleys`) is computed with CASPR's own formulas
+(BaseRotatingPulleyAttachment.ComputePulleyLeavingLocation): the cable leaves the pulley at r_A,
+the length adds the arc R*acos(...), and W uses the unit vector from the attachment to r_A.
 
 usage: caspr_crosscheck.py CDPR_BINARY FIXTURE_DIR WORK_DIR
 """
@@ -66,8 +69,15 @@ def read_cables(path, com, cable_set):
     root = ET.parse(path).getroot()
     wanted = cable_set or root.get("default_cable_set")
     (cset,) = [s for s in root.findall("cable_set") if s.get("id") == wanted]
-    anchors, attachments = [], []
+    anchors, attachments, pulleys = [], [], []
     for cable in cset.findall("cable_ideal"):
+        pulley = cable.find("attachments").find("base_rotating_pulley")
+        if pulley is not None:
+            anchors.append(vec(pulley.find("fixed_location").text))
+            pulleys.append((float(pulley.find("pulley_radius").text),
+                            vec(pulley.find("cable_entry_vector").text)))
+        else:
+            pulleys.append(None)
         for att in cable.find("attachments").findall("attachment"):
             location = vec(att.find("location").text)
             if int(att.find("link").text) == 0:
@@ -75,20 +85,37 @@ def read_cables(path, com, cable_set):
             else:
                 offset = com if cable.get("attachment_reference") == "com" else np.zeros(3)
                 attachments.append(offset + location)
-    return np.array(anchors), np.array(attachments)
+    return np.array(anchors), np.array(attachments), pulleys
+
+
+def pulley_leaving(r_F, v_F, r_B, R):
+    """CASPR's ComputePulleyLeavingLocation: leaving point r_A and arc length."""
+    n_plane = np.cross(v_F, r_B - r_F)
+    n_unit = n_plane / np.linalg.norm(n_plane)
+    v_FC = np.cross(n_plane, v_F)
+    r_C = r_F + R * v_FC / np.linalg.norm(v_FC)
+    rho = R / np.linalg.norm(r_B - r_C)
+    r_A = r_C + rho ** 2 * (r_B - r_C) - rho * np.sqrt(1 - rho ** 2) * np.cross(n_unit, r_B - r_C)
+    n1 = (r_F - r_C) / np.linalg.norm(r_F - r_C)
+    n2 = (r_A - r_C) / np.linalg.norm(r_A - r_C)
+    return r_A, R * np.arccos(n1 @ n2)
 
 
 def expected_terms(body, cables, q):
     mass, com, inertia = body
-    anchors, attachments = cables
+    anchors, attachments, pulleys = cables
     position = q[:3]
     rotation = rot_x(q[3]) @ rot_y(q[4]) @ rot_z(q[5])
     lengths, columns = [], []
-    for a, b in zip(anchors, attachments):
+    for a, b, pulley in zip(anchors, attachments, pulleys):
         arm = rotation @ b
+        arc = 0.0
+        if pulley is not None:
+            a, arc = pulley_leaving(a, pulley[1], position + arm, pulley[0])
         cable = a - position - arm
         length = np.linalg.norm(cable)
         u = cable / length
+        length += arc
         lengths.append(length)
         columns.append(np.concatenate([u, np.cross(arm, u)]))
     c = rotation @ com
@@ -146,6 +173,8 @@ def main():
     check(binary, fixtures, work, "CoGiRo_joint_inertia_bodies.xml", "CoGiRo_cables.xml", seed=2)
     check(binary, fixtures, work, "CAROCA_bodies.xml", "CAROCA_cables.xml", seed=3)
     check(binary, fixtures, work, "CAROCA_bodies.xml", "CAROCA_cables.xml", "gazebo_sim", seed=4)
+    check(binary, fixtures, work, "CAROCA_bodies.xml", "CAROCA_cables.xml", "with_rotating_pulleys",
+          seed=7)
     check(binary, fixtures, work, "NIST_RoboCrane_bodies.xml", "NIST_RoboCrane_cables.xml", seed=5)
     check(binary, fixtures, work, "IPAnema_2_bodies.xml", "IPAnema_2_cables.xml", seed=6)
 

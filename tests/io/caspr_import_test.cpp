@@ -96,6 +96,7 @@ TEST(CasprImport, WrittenFileReadsBackBitForBit) {
   for (const auto& [bodies, cables, set] :
        {std::tuple{"CoGiRo_bodies.xml", "CoGiRo_cables.xml", ""},
         std::tuple{"CAROCA_bodies.xml", "CAROCA_cables.xml", "gazebo_sim"},
+        std::tuple{"CAROCA_bodies.xml", "CAROCA_cables.xml", "with_rotating_pulleys"},
         std::tuple{"NIST_RoboCrane_bodies.xml", "NIST_RoboCrane_cables.xml", ""},
         std::tuple{"CoGiRo_joint_inertia_bodies.xml", "CoGiRo_cables.xml", ""}}) {
     const CasprModel m = load_caspr(fixture(bodies), fixture(cables), set);
@@ -111,8 +112,30 @@ TEST(CasprImport, WrittenFileReadsBackBitForBit) {
       EXPECT_EQ(back.cables[i].attachment_platform, m.robot.cables[i].attachment_platform);
       EXPECT_EQ(back.cables[i].tension_min, m.robot.cables[i].tension_min);
       EXPECT_EQ(back.cables[i].tension_max, m.robot.cables[i].tension_max) << bodies << i;
+      EXPECT_EQ(back.cables[i].has_pulley(), m.robot.cables[i].has_pulley());
+      EXPECT_EQ(back.cables[i].pulley.radius, m.robot.cables[i].pulley.radius);
+      EXPECT_EQ(back.cables[i].pulley.axis_world, m.robot.cables[i].pulley.axis_world);
     }
   }
+}
+
+// CAROCA's second cable set: every cable enters a swivel pulley (fixed_location, pulley_radius,
+// cable_entry_vector) before its platform attachment.
+TEST(CasprImport, RotatingPulleysImport) {
+  const CasprModel m = load_caspr(fixture("CAROCA_bodies.xml"), fixture("CAROCA_cables.xml"),
+                                  "with_rotating_pulleys");
+  ASSERT_EQ(m.robot.cables.size(), 8U);
+  for (const model::CableDescription& c : m.robot.cables) {
+    EXPECT_TRUE(c.has_pulley());
+    EXPECT_EQ(c.pulley.radius, 0.045);
+    EXPECT_EQ(c.pulley.axis_world, Vector3(0, 0, 1));
+  }
+  EXPECT_EQ(m.robot.cables[0].anchor_world, Vector3(1.659, -2.850, 3.221));
+  EXPECT_EQ(m.robot.cables[0].attachment_platform, Vector3(0.16, 0.14, 0.105));
+  EXPECT_TRUE(model::RobotModel(m.robot).has_pulleys());
+  // The original set has none.
+  const CasprModel plain = load_caspr(fixture("CAROCA_bodies.xml"), fixture("CAROCA_cables.xml"));
+  for (const model::CableDescription& c : plain.robot.cables) EXPECT_FALSE(c.has_pulley());
 }
 
 // NIST RoboCrane (pairs of cables share a drawing point) and CAROCA's gazebo set import.
@@ -136,9 +159,20 @@ TEST(CasprImport, RefusesWhatCdprCannotRepresent) {
     const char* must_contain;
   };
   const Case cases[] = {
-      {"pulleys", import_error(caroca_bodies, caroca_cables, "with_rotating_pulleys"),
+      {"other pulleys",
+       import_error(caroca_bodies,
+                    replaced(replaced(caroca_cables, "<base_rotating_pulley>",
+                                      "<screw_drive_rotating_pulley>"),
+                             "</base_rotating_pulley>", "</screw_drive_rotating_pulley>"),
+                    "with_rotating_pulleys"),
        "c.xml:141: cable_set[with_rotating_pulleys]/cable_ideal[1] (cable 1)/attachments/"
-       "base_rotating_pulley: got a <base_rotating_pulley>; expected plain <attachment> points"},
+       "screw_drive_rotating_pulley: got a <screw_drive_rotating_pulley>; expected plain "
+       "<attachment> points, or one <base_rotating_pulley> first"},
+      {"pulley radius",
+       import_error(caroca_bodies,
+                    replaced(caroca_cables, "<pulley_radius>0.045", "<pulley_radius>0"),
+                    "with_rotating_pulleys"),
+       "base_rotating_pulley/pulley_radius: got 0; expected a radius > 0 (m)"},
       {"two links", import_error(read(fixture("two_links_bodies.xml")), cables),
        "b.xml:25: bodies_system/links: got 2 <link_rigid> links; expected exactly one rigid link"},
       {"missing set", import_error(bodies, cables, "nope"),

@@ -1,6 +1,7 @@
 // Robot file loader: the example loads; every malformed file throws a one-line InputError naming
 // the file, the line where it can, and the field; nothing crashes.
 #include "cdpr/io/robot_file.hpp"
+#include "cdpr/io/robot_file_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -267,6 +268,45 @@ TEST(RobotFile, SharedDrawingAndAttachmentPointsLoad) {
   const model::RobotDescription d = parse_robot_description(text, "shared.yaml");
   EXPECT_EQ(d.cables[4].anchor_world, d.cables[1].anchor_world);
   EXPECT_EQ(d.cables[7].attachment_platform, d.cables[1].attachment_platform);
+}
+
+}  // namespace
+}  // namespace cdpr::io
+
+namespace cdpr::io {
+namespace {
+
+TEST(RobotFile, PulleysParseRoundTripAndRefuseBadValues) {
+  const std::string text =
+      replaced(kValid, "  - {anchor: [4, 7, 13], attachment: [0.5, 1, -0.5]}\n",
+               "  - {anchor: [4, 7, 13], attachment: [0.5, 1, -0.5],\n"
+               "     pulley: {radius: 0.1, axis: [0, 0, 1]}}\n");
+  const model::RobotDescription d = parse_robot_description(text, "p.yaml");
+  EXPECT_TRUE(d.cables[3].has_pulley());
+  EXPECT_FALSE(d.cables[2].has_pulley());
+  EXPECT_EQ(d.cables[3].pulley.radius, 0.1);
+  EXPECT_EQ(d.cables[3].pulley.axis_world, Vector3(0, 0, 1));
+  const model::RobotDescription back =
+      parse_robot_description(robot_file_yaml(d, "round trip"), "back.yaml");
+  for (std::size_t i = 0; i < d.cables.size(); ++i) {
+    EXPECT_EQ(back.cables[i].has_pulley(), d.cables[i].has_pulley()) << i;
+    EXPECT_EQ(back.cables[i].pulley.radius, d.cables[i].pulley.radius);
+    EXPECT_EQ(back.cables[i].pulley.axis_world, d.cables[i].pulley.axis_world);
+  }
+  for (const auto& [pulley, field] :
+       {std::pair{"{radius: 0, axis: [0, 0, 1]}", "cables[3].pulley.radius"},
+        std::pair{"{radius: -0.1, axis: [0, 0, 1]}", "cables[3].pulley.radius"},
+        std::pair{"{radius: 0.1, axis: [0, 0, 0]}", "cables[3].pulley.axis"},
+        std::pair{"{radius: 0.1}", "cables[3].pulley.axis"},
+        std::pair{"{radius: 0.1, axis: [0, 0, 1], width: 2}", "cables[3].pulley.width"}}) {
+    const std::string bad = replaced(text, "{radius: 0.1, axis: [0, 0, 1]}", pulley);
+    try {
+      parse_robot_description(bad, "bad.yaml");
+      ADD_FAILURE() << "accepted " << pulley;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

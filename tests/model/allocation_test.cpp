@@ -2,6 +2,9 @@
 // every heap allocation of the process (support/allocation_counter.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "cdpr/model/cable_interference.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "random_robot.hpp"
@@ -42,6 +45,25 @@ TEST_F(Allocation, PerStepModelFunctionsAllocateNothing) {
   });
   EXPECT_EQ(count, 0);
   EXPECT_TRUE(accel.allFinite());
+}
+
+TEST_F(Allocation, PulleyKinematicsAndClearanceAllocateNothing) {
+  std::mt19937 rng(6);
+  RobotDescription d = test::random_robot_description(rng, 8);
+  for (CableDescription& c : d.cables) c.pulley = {0.1, Vector3(0.0, 0.0, 1.0)};
+  const RobotModel model(d);
+  CableState state = make_cable_state(model);
+  const PlatformPose pose = PlatformPose::from_vector(test::random_pose_vector(rng));
+  double clearance = 0.0;
+  const long count = test::allocations_during([&] {
+    for (int k = 0; k < 10; ++k) {
+      compute_cable_state(model, pose, state);
+      clearance += min_cable_clearance(state, pose).distance;
+    }
+  });
+  EXPECT_EQ(count, 0);
+  EXPECT_GT(state.wrap_angles.minCoeff(), 0.0);  // the pulley path ran
+  EXPECT_TRUE(std::isfinite(clearance));
 }
 
 }  // namespace

@@ -6,6 +6,10 @@
 //! included. At each sample pose x(t):
 //!   - every cable length l_i > min_cable_length (an attachment point on its drawing point is a
 //!     collision with the frame and makes W undefined);
+//!   - no two cable segments closer than min_cable_clearance (model/cable_interference.hpp), and
+//!     no two cables passing through each other between consecutive samples (the sign of their
+//!     segments' volume flips with the closest points inside both): crossing cables are refused
+//!     even with clearance 0;
 //!   - |cos pitch| > min_cos_pitch (the controllers' Euler-rate maps are singular at ±90°);
 //!   - static wrench feasibility: the min-norm tensions of tension::TensionDistributor, i.e. the
 //!     tensions the wrench-based controllers start from, satisfy W τ = −g within the limits
@@ -40,6 +44,8 @@ struct PreflightSettings {
   int max_samples = 100000;        //!< longer references are sampled more coarsely
   double min_cable_length = 1e-3;  //!< m; a cable at most this long is refused
   double min_cos_pitch = 1e-2;  //!< |cos pitch| at or below this is refused (≈ 0.57° off ±90°)
+  //! m; two cables closer than this are refused (the scenario's `clearance`, default 0).
+  double min_cable_clearance = 0.0;
   double thin_margin_fraction = 0.05;  //!< of min_i (τmax_i − τmin_i): below it, thin_margin
   //! Relative wrench error ‖Wτ + g‖ / max(1, ‖g‖) above which a distributor answer is not exact.
   double wrench_tolerance = 1e-6;
@@ -57,6 +63,7 @@ enum class PreflightFailure {
   cable_length,          //!< a cable is (nearly) zero-length
   euler_singularity,     //!< |cos pitch| ≤ min_cos_pitch
   wrench_infeasible,     //!< no tensions within the limits hold the platform at rest
+  cable_interference,    //!< two cables closer than the clearance, or crossing each other
 };
 
 std::string_view to_string(PreflightVerdict verdict);
@@ -71,6 +78,7 @@ struct PreflightReport {
   double failure_time = 0.0;  //!< s
   PoseVector failure_pose = PoseVector::Zero();
   int failure_cable = -1;      //!< 0-based cable, when one cable is to blame
+  int failure_other_cable = -1;  //!< 0-based, the second cable of a cable_interference
   std::string failure_reason;  //!< what fails, one line without the time/pose
 
   // Tension slack s* (N): its minimum over the samples, where it occurs, the threshold.
@@ -92,6 +100,11 @@ struct PreflightReport {
   // Geometry seen over the samples.
   double min_cable_length = 0.0;  //!< m
   double min_cos_pitch = 1.0;
+  //! m, the least distance between two cables over the samples (+∞ when no pair is checked) and
+  //! the pair (0-based, −1 when none) and time.
+  double min_cable_clearance = 0.0;
+  int closest_cables[2] = {-1, -1};
+  double min_cable_clearance_time = 0.0;
 
   //! One line for a user: "refused at t = 1.2 s, pose [...]: ..." / "thin static tension margin
   //! ..." / "ok: ...". No file name: the caller prefixes it.

@@ -6,7 +6,10 @@
 //! Threads split the grid into contiguous blocks; every pose's result lands in its own slot, so
 //! the output is the same whatever the thread count.
 #include <array>
+#include <optional>
 #include <vector>
+
+#include <limits>
 
 #include "cdpr/analysis/capacity_margin.hpp"
 #include "cdpr/tension/tension_distribution.hpp"
@@ -43,15 +46,23 @@ struct WorkspaceSettings {
   int threads = 0;                   //!< 0: std::thread::hardware_concurrency()
   bool static_tensions = true;       //!< false: skip the tension QP (margin and feasibility only)
   long long max_poses = 50'000'000;  //!< larger grids are refused (memory)
+  //! The interference criterion (`--clearance D`): when set, every pose's least cable–cable
+  //! distance is computed (model/cable_interference.hpp) and a pose is feasible only when it is
+  //! ≥ this (m, ≥ 0) besides wrench feasibility.
+  std::optional<double> min_cable_clearance;
 };
 
 struct WorkspacePoint {
-  bool feasible = false;         //!< capacity_margin ≥ 0
+  //! capacity_margin ≥ 0 (and, with the clearance criterion, cable_clearance ≥ the minimum)
+  bool feasible = false;
   double capacity_margin = 0.0;  //!< N, −∞ where W is undefined (a cable of zero length)
   //! Extremes of the min-norm static tensions (N), as `cdpr inspect`'s static_tensions; NaN when
   //! not computed or W undefined.
   double min_static_tension = 0.0;
   double max_static_tension = 0.0;
+  //! m, the least distance between two cable segments; NaN when not computed (no clearance
+  //! criterion) or W undefined, +∞ when no pair is checked (every pair shares an end point).
+  double cable_clearance = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct WorkspaceResult {
@@ -62,6 +73,11 @@ struct WorkspaceResult {
   long long largest_margin = -1;            //!< index of the largest margin, −1 if none
   long long smallest_feasible_margin = -1;  //!< the thinnest feasible pose, −1 if none
   int threads = 1;                          //!< threads used
+  //! The grid's positions (x·y·z counts) and those where every orientation of the grid is
+  //! feasible (the total-orientation workspace); equal to poses and feasible without an
+  //! orientation grid.
+  long long positions = 0;
+  long long feasible_positions = 0;
 };
 
 //! Analyses every pose of the grid. Throws cdpr::ArgumentError on invalid settings or grid.

@@ -32,6 +32,9 @@ struct Scenario {
   std::shared_ptr<const trajectory::Trajectory> reference;
   sim::SimulationConfig simulation;  //!< control_period, disturbances (+ defaults for the rest)
   tension::TensionSettings tension;
+  //! m, the least distance two cables may come to along the reference (pre-flight; default 0:
+  //! only crossing cables are refused).
+  double clearance = 0.0;
   std::optional<control::PidPlusGains> pid_plus;  //!< as given, or converted from the response
   //! Set when the file gives PID+ as natural_frequency/damping_ratio (docs/gains.md).
   std::optional<control::PidPlusResponse> pid_plus_response;

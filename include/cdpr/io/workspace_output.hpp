@@ -16,11 +16,15 @@ struct WorkspaceRun {
 };
 
 //! workspace.csv: x, y, z, roll, pitch, yaw, feasible (0/1), capacity_margin, min_static_tension,
-//! max_static_tension; one row per pose in grid order, numbers in shortest round-trip form.
-std::string workspace_csv(const analysis::WorkspaceResult& result);
+//! max_static_tension, and min_cable_clearance (m) when `clearance_column` (the run had the
+//! clearance criterion); one row per pose in grid order, numbers in shortest round-trip form.
+std::string workspace_csv(const analysis::WorkspaceResult& result, bool clearance_column = false);
 
-//! summary.json: the contract's poses, feasible, feasible_fraction, volume, then the grid, the
-//! settings, where the margin is smallest and largest, and the anchors (for the figures).
+//! summary.json: the contract's poses, feasible, feasible_fraction, volume, then (with an
+//! orientation grid) positions, feasible_positions, orientations_per_position, then the grid,
+//! the settings, where the margin is smallest and largest, and the anchors (for the figures).
+//! volume = feasible_positions × S³ with an orientation grid (a position counts when all its
+//! orientations are feasible), feasible × S³ otherwise (the same thing).
 std::string workspace_summary_json(const WorkspaceRun& run);
 
 //! report.md: the summary in words.
