@@ -17,8 +17,14 @@ bool preflight_allows_run(const io::Scenario& scenario, const std::string& scena
                           bool force) {
   analysis::PreflightSettings settings;
   settings.min_cable_clearance = scenario.clearance;
+  settings.refuse_interference = scenario.clearance_given;
   const analysis::PreflightReport report = analysis::preflight(
       *scenario.robot, *scenario.make_reference(), scenario.tension, settings);
+  if (!report.interference_warning.empty())
+    std::fprintf(stderr,
+                 "cdpr: warning: %s: pre-flight: %s (give the scenario a `clearance` to refuse "
+                 "this)\n",
+                 scenario_file.c_str(), report.interference_warning.c_str());
   const std::string line = report.summary();
   switch (report.verdict) {
     case analysis::PreflightVerdict::ok:

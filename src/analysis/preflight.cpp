@@ -278,10 +278,18 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
       report.closest_cables[1] = clearance.second;
       report.min_cable_clearance_time = t;
     }
+    // Returns true when the finding refuses the task (`report` then says why).
     const auto interference = [&](int i, int j, const std::string& what) {
+      const std::string reason = cable_name(i) + " and " + cable_name(j) + " " + what;
+      if (!settings.refuse_interference) {
+        if (report.interference_warning.empty())
+          report.interference_warning =
+              "at t = " + short_number(t) + " s, pose " + pose_text(ref.pose) + ": " + reason;
+        return false;
+      }
       report.failure_other_cable = j;
-      return refuse(PreflightFailure::cable_interference, t, ref.pose, i,
-                    cable_name(i) + " and " + cable_name(j) + " " + what);
+      refuse(PreflightFailure::cable_interference, t, ref.pose, i, reason);
+      return true;
     };
     std::size_t pair = 0;
     for (int i = 0; i < m; ++i)
@@ -290,17 +298,21 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
         const model::CablePairSide side = model::cable_pair_side(cables, pose, i, j);
         model::CablePairSide& before = previous_sides[pair];
         if (side.side == 0) continue;  // touching or parallel now: keep the last side seen
-        if (have_previous_sides && side.interior && before.interior && before.side == -side.side)
-          return interference(i, j, "cross each other (they passed through each other since the "
-                                    "previous sample)");
+        if (have_previous_sides && side.interior && before.interior &&
+            before.side == -side.side &&
+            interference(i, j,
+                         "cross each other (they passed through each other since the previous "
+                         "sample)"))
+          return report;
         before = side;
       }
     have_previous_sides = true;
-    if (clearance.first >= 0 && clearance.distance < settings.min_cable_clearance)
-      return interference(clearance.first, clearance.second,
+    if (clearance.first >= 0 && clearance.distance < settings.min_cable_clearance &&
+        interference(clearance.first, clearance.second,
                           "come " + short_number(clearance.distance) +
                               " m close (needs a clearance of at least " +
-                              short_number(settings.min_cable_clearance) + " m)");
+                              short_number(settings.min_cable_clearance) + " m)"))
+      return report;
 
     // Static wrench feasibility, with the distributor the controllers use: W τ = −g.
     model::compute_mass_and_gravity(model, pose, dynamics);

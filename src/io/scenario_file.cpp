@@ -380,8 +380,10 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
   if (const YAML::Node d = optional(root, "divergence"); d.IsDefined())
     read_divergence(d, sc.simulation, file);
 
-  if (const YAML::Node c = optional(root, "clearance"); c.IsDefined())
+  if (const YAML::Node c = optional(root, "clearance"); c.IsDefined()) {
     sc.clearance = read_number_at_least(c, "clearance", file, 0.0, false, "m");
+    sc.clearance_given = true;
+  }
   if (const YAML::Node t = optional(root, "tension_distribution"); t.IsDefined()) {
     check_keys(t, {"wrench_weights"}, "tension_distribution", file);
     const YAML::Node w = require(t, "wrench_weights", "tension_distribution", file,

@@ -403,3 +403,71 @@ TEST(Preflight, InvalidSettingsThrow) {
 
 }  // namespace
 }  // namespace cdpr::analysis
+
+namespace cdpr::analysis {
+namespace {
+
+// The stand-in with the drawing points of cables[0] and cables[1] swapped (the user's mistake of
+// issue 22): the two cables cross between the tower and the platform. On the paper's path with
+// the platform pitched by 0.05 rad they pass ≈ 7 mm apart; the unswapped stand-in's closest
+// cables there are ≈ 44 mm apart (both measured with `cdpr inspect`).
+model::RobotDescription swapped_standin() {
+  model::RobotDescription d = test::standin_description();
+  std::swap(d.cables[0].anchor_world, d.cables[1].anchor_world);
+  return d;
+}
+
+trajectory::LineTrajectoryConfig pitched_paper_path(double pitch_start, double pitch_goal) {
+  trajectory::LineTrajectoryConfig c = test::paper_trajectory();
+  c.start[4] = pitch_start;
+  c.goal[4] = pitch_goal;
+  return c;
+}
+
+TEST(PreflightInterference, SwappedAnchorsAreRefusedNamingThePairAndTheTime) {
+  const trajectory::LineTrajectory reference(pitched_paper_path(0.05, 0.05));
+  PreflightSettings settings;
+  settings.min_cable_clearance = 0.02;
+  const PreflightReport swapped =
+      preflight(model::RobotModel(swapped_standin()), reference, {}, settings);
+  ASSERT_EQ(swapped.verdict, PreflightVerdict::refused) << swapped.summary();
+  EXPECT_EQ(swapped.failure, PreflightFailure::cable_interference);
+  EXPECT_EQ(swapped.failure_cable, 0);
+  EXPECT_EQ(swapped.failure_other_cable, 1);
+  EXPECT_NE(swapped.summary().find("cables[0] and cables[1]"), std::string::npos)
+      << swapped.summary();
+  EXPECT_NE(swapped.summary().find("t = "), std::string::npos);
+  EXPECT_LT(swapped.min_cable_clearance, 0.02);
+  // The robot as designed passes the same check on the same path.
+  const PreflightReport designed =
+      preflight(model::RobotModel(test::standin_description()), reference, {}, settings);
+  EXPECT_NE(designed.failure, PreflightFailure::cable_interference) << designed.summary();
+  EXPECT_GT(designed.min_cable_clearance, 0.02);
+  // Without a clearance the swapped robot on this path is not refused: its cables stay 7 mm
+  // apart on one side of each other.
+  EXPECT_NE(preflight(model::RobotModel(swapped_standin()), reference, {}).failure,
+            PreflightFailure::cable_interference);
+}
+
+TEST(PreflightInterference, CablesPassingThroughEachOtherAreRefusedEvenWithoutClearance) {
+  // Pitch from −0.05 to +0.05 rad: the stand-in's cables[0] and cables[4] (one tower corner's
+  // top and ground cables) touch at pitch 0 and change sides: they would have to pass through
+  // each other. No sample needs to land on the touching instant.
+  const trajectory::LineTrajectory reference(pitched_paper_path(-0.05, 0.05));
+  const PreflightReport report =
+      preflight(model::RobotModel(test::standin_description()), reference, {});
+  ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();
+  EXPECT_EQ(report.failure, PreflightFailure::cable_interference);
+  EXPECT_NE(report.summary().find("cross each other"), std::string::npos) << report.summary();
+  // Where the pitch changes sign.
+  const double pitch_before = reference.sample(report.failure_time - 0.01).pose[4];
+  EXPECT_LE(pitch_before * report.failure_pose[4], 0.0);
+  // A path that stays on one side passes.
+  EXPECT_NE(preflight(model::RobotModel(test::standin_description()),
+                      trajectory::LineTrajectory(pitched_paper_path(0.02, 0.05)), {})
+                .failure,
+            PreflightFailure::cable_interference);
+}
+
+}  // namespace
+}  // namespace cdpr::analysis

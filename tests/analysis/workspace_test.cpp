@@ -119,3 +119,96 @@ TEST(Workspace, FeasibleAndStaticTensionsAreTheDistributorsAtEveryPose) {
 
 }  // namespace
 }  // namespace cdpr::analysis
+
+#include <algorithm>
+#include <random>
+
+#include "cdpr/model/cable_interference.hpp"
+
+namespace cdpr::analysis {
+namespace {
+
+// The least distance between two cables at a pose by sampling both segments (independent of the
+// closed-form segment distance), skipping pairs that share an end point.
+double sampled_clearance(const model::RobotModel& robot, const PoseVector& x) {
+  const model::PlatformPose pose = model::PlatformPose::from_vector(x);
+  const int m = robot.num_cables(), n = 200;
+  double best = INFINITY;
+  for (int i = 0; i < m; ++i)
+    for (int j = i + 1; j < m; ++j) {
+      const Vector3 ai = robot.anchors_world().col(i), aj = robot.anchors_world().col(j);
+      const Vector3 bi = pose.position_world + pose.rotation * robot.attachments_platform().col(i);
+      const Vector3 bj = pose.position_world + pose.rotation * robot.attachments_platform().col(j);
+      if ((ai - aj).norm() < 1e-9 || (bi - bj).norm() < 1e-9) continue;
+      for (int s = 0; s <= n; ++s)
+        for (int t = 0; t <= n; ++t)
+          best = std::min(best, ((bi + (ai - bi) * (s / double(n))) -
+                                 (bj + (aj - bj) * (t / double(n))))
+                                    .norm());
+    }
+  return best;
+}
+
+TEST(WorkspaceClearance, RemovesExactlyThePosesWhereTwoCablesComeTooClose) {
+  // The stand-in with cables[0] and cables[1]'s drawing points swapped: those two cables cross
+  // between the tower and the platform. Pitched 0.05 rad, they pass a few mm to cm apart.
+  model::RobotDescription d = test::standin_description();
+  std::swap(d.cables[0].anchor_world, d.cables[1].anchor_world);
+  const model::RobotModel robot(d);
+  WorkspaceGrid grid;
+  grid.axes = {GridAxis{1.0, 3.0, 1.0},  GridAxis{-3.0, 3.0, 1.5}, GridAxis{3.0, 7.0, 2.0},
+               GridAxis{0.0, 0.0, 1.0},  GridAxis{0.05, 0.05, 1.0}, GridAxis{0.0, 0.0, 1.0}};
+  WorkspaceSettings plain;
+  plain.threads = 1;
+  plain.static_tensions = false;
+  WorkspaceSettings with = plain;
+  const double minimum = 0.02;
+  with.min_cable_clearance = minimum;
+  const WorkspaceResult a = analyse_workspace(robot, grid, plain);
+  const WorkspaceResult b = analyse_workspace(robot, grid, with);
+  int removed = 0;
+  for (long long i = 0; i < grid.size(); ++i) {
+    const WorkspacePoint &p = a.points[std::size_t(i)], &q = b.points[std::size_t(i)];
+    EXPECT_TRUE(std::isnan(p.cable_clearance));  // not computed without the criterion
+    const double sampled = sampled_clearance(robot, grid.pose(i));
+    // The exact distance is at most the sampled one and within the sampling's resolution.
+    EXPECT_LE(q.cable_clearance, sampled + 1e-12);
+    EXPECT_GE(q.cable_clearance, sampled - 0.1);
+    if (std::abs(sampled - minimum) < 0.1) continue;  // too close to call by sampling
+    EXPECT_EQ(q.feasible, p.feasible && sampled >= minimum) << "pose " << i;
+    removed += p.feasible && !q.feasible;
+  }
+  EXPECT_GT(removed, 0);  // the known crossing does remove feasible poses
+  EXPECT_EQ(b.feasible, a.feasible - removed);
+}
+
+TEST(WorkspaceOrientationGrid, CountsPositionsFeasibleInEveryOrientation) {
+  const model::RobotModel robot(test::standin_description());
+  WorkspaceGrid grid;
+  grid.axes = {GridAxis{1.0, 3.0, 1.0}, GridAxis{-2.0, 2.0, 2.0}, GridAxis{4.0, 6.0, 2.0},
+               GridAxis{-0.3, 0.3, 0.3}, GridAxis{0.0, 0.0, 1.0}, GridAxis{-0.4, 0.4, 0.4}};
+  WorkspaceSettings settings;
+  settings.static_tensions = false;
+  const WorkspaceResult r = analyse_workspace(robot, grid, settings);
+  EXPECT_EQ(r.positions, 3 * 3 * 2);
+  // Independently: a position counts when each of its 9 orientations is feasible.
+  long long expected = 0;
+  for (int ix = 0; ix < 3; ++ix)
+    for (int iy = 0; iy < 3; ++iy)
+      for (int iz = 0; iz < 2; ++iz) {
+        bool all = true;
+        for (long long i = 0; i < grid.size(); ++i) {
+          const PoseVector x = grid.pose(i);
+          if (x[0] == grid.axes[0].value(ix) && x[1] == grid.axes[1].value(iy) &&
+              x[2] == grid.axes[2].value(iz))
+            all = all && r.points[std::size_t(i)].feasible;
+        }
+        expected += all;
+      }
+  EXPECT_EQ(r.feasible_positions, expected);
+  EXPECT_GT(r.feasible_positions, 0);
+  EXPECT_LT(r.feasible_positions * 9, r.feasible + 9 * r.positions);  // sanity of the counts
+}
+
+}  // namespace
+}  // namespace cdpr::analysis

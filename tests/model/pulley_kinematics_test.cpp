@@ -206,7 +206,9 @@ TEST(PulleyKinematics, AttachmentInsideThePulleyIsRefused) {
 TEST(PulleyKinematics, RobotModelRefusesBadPulleys) {
   std::mt19937 rng(606);
   RobotDescription d = random_pulley_robot(rng);
-  d.cables[2].pulley.radius = 0.0;
+  d.cables[2].pulley.radius = -0.1;  // 0 is "no pulley"
+  EXPECT_THROW(RobotModel{d}, InputError);
+  d.cables[2].pulley.radius = std::nan("");
   EXPECT_THROW(RobotModel{d}, InputError);
   d.cables[2].pulley.radius = 0.1;
   d.cables[2].pulley.axis_world = Vector3::Zero();

@@ -46,6 +46,10 @@ struct PreflightSettings {
   double min_cos_pitch = 1e-2;  //!< |cos pitch| at or below this is refused (≈ 0.57° off ±90°)
   //! m; two cables closer than this are refused (the scenario's `clearance`, default 0).
   double min_cable_clearance = 0.0;
+  //! false: an interference finding is only reported (PreflightReport::interference_warning),
+  //! not refused — what a scenario without a `clearance` key gets, because the shipped stand-in's
+  //! own cables touch (docs/geometry.md).
+  bool refuse_interference = true;
   double thin_margin_fraction = 0.05;  //!< of min_i (τmax_i − τmin_i): below it, thin_margin
   //! Relative wrench error ‖Wτ + g‖ / max(1, ‖g‖) above which a distributor answer is not exact.
   double wrench_tolerance = 1e-6;
@@ -105,6 +109,9 @@ struct PreflightReport {
   double min_cable_clearance = 0.0;
   int closest_cables[2] = {-1, -1};
   double min_cable_clearance_time = 0.0;
+  //! The first interference finding when refuse_interference is false ("" when none): the same
+  //! text a refusal would give, with the time.
+  std::string interference_warning;
 
   //! One line for a user: "refused at t = 1.2 s, pose [...]: ..." / "thin static tension margin
   //! ..." / "ok: ...". No file name: the caller prefixes it.

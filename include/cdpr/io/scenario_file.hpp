@@ -35,6 +35,9 @@ struct Scenario {
   //! m, the least distance two cables may come to along the reference (pre-flight; default 0:
   //! only crossing cables are refused).
   double clearance = 0.0;
+  //! Whether the file gives `clearance`: without it interference is only warned about (the
+  //! shipped stand-in's own cables touch; docs/geometry.md).
+  bool clearance_given = false;
   std::optional<control::PidPlusGains> pid_plus;  //!< as given, or converted from the response
   //! Set when the file gives PID+ as natural_frequency/damping_ratio (docs/gains.md).
   std::optional<control::PidPlusResponse> pid_plus_response;
