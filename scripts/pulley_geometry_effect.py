@@ -4,7 +4,8 @@
 For each robot, the pulley variant and the ideal variant (the same file without its `pulley`
 keys) are evaluated with `cdpr inspect` on a grid of positions (orientation 0); over the poses
 where the ideal model is wrench-feasible, it reports max and RMS of the length difference
-l_pulley - l_ideal (m) and of the direction change of each cable's unit vector (deg; W's force
+l_pulley - l_ideal (m), its largest spread over the poses for one cable (what a constant
+per-cable offset cannot absorb) and of the direction change of each cable's unit vector (deg; W's force
 rows), and the largest |dW| entry. Writes DIR/pulley_effect.json and DIR/pulley_effect.png
 (docs/geometry.md quotes them).
 
@@ -85,6 +86,8 @@ def main():
             "length_difference_max_m": float(np.abs(dl).max()),
             "length_difference_rms_m": float(np.sqrt(np.mean(dl ** 2))),
             "length_difference_mean_m": float(dl.mean()),
+            # What a constant length offset per cable (calibration) cannot absorb.
+            "length_difference_spread_max_m": float((dl.max(axis=0) - dl.min(axis=0)).max()),
             "direction_change_max_deg": float(angle.max()),
             "direction_change_rms_deg": float(np.sqrt(np.mean(angle ** 2))),
             "wrench_matrix_max_abs_difference": float(dw.max()),

@@ -18,8 +18,8 @@ bool preflight_allows_run(const io::Scenario& scenario, const std::string& scena
   analysis::PreflightSettings settings;
   settings.min_cable_clearance = scenario.clearance;
   settings.refuse_interference = scenario.clearance_given;
-  const analysis::PreflightReport report = analysis::preflight(
-      *scenario.robot, *scenario.make_reference(), scenario.tension, settings);
+  const analysis::PreflightReport report =
+      analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension, settings);
   if (!report.interference_warning.empty())
     std::fprintf(stderr,
                  "cdpr: warning: %s: pre-flight: %s (give the scenario a `clearance` to refuse "

@@ -91,8 +91,7 @@ int run_workspace(const WorkspaceArgs& args) {
     throw InputError("--threads", std::to_string(args.threads), "0 (all) or more");
   if (args.clearance) {
     if (!(*args.clearance >= 0.0) || !std::isfinite(*args.clearance))
-      throw InputError("--clearance", format_number(*args.clearance),
-                       "a finite distance >= 0 (m)");
+      throw InputError("--clearance", format_number(*args.clearance), "a finite distance >= 0 (m)");
     settings.min_cable_clearance = *args.clearance;
   }
 

@@ -298,8 +298,7 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
         const model::CablePairSide side = model::cable_pair_side(cables, pose, i, j);
         model::CablePairSide& before = previous_sides[pair];
         if (side.side == 0) continue;  // touching or parallel now: keep the last side seen
-        if (have_previous_sides && side.interior && before.interior &&
-            before.side == -side.side &&
+        if (have_previous_sides && side.interior && before.interior && before.side == -side.side &&
             interference(i, j,
                          "cross each other (they passed through each other since the previous "
                          "sample)"))
@@ -309,9 +308,9 @@ PreflightReport preflight(const model::RobotModel& model, const trajectory::Traj
     have_previous_sides = true;
     if (clearance.first >= 0 && clearance.distance < settings.min_cable_clearance &&
         interference(clearance.first, clearance.second,
-                          "come " + short_number(clearance.distance) +
-                              " m close (needs a clearance of at least " +
-                              short_number(settings.min_cable_clearance) + " m)"))
+                     "come " + short_number(clearance.distance) +
+                         " m close (needs a clearance of at least " +
+                         short_number(settings.min_cable_clearance) + " m)"))
       return report;
 
     // Static wrench feasibility, with the distributor the controllers use: W τ = −g.

@@ -300,8 +300,9 @@ std::vector<model::CableDescription> read_cables(const std::string& text, const 
       cable.anchor_world = vector_child(pulley, "fixed_location", pulley_where, "m");
       p.radius = number_child(pulley, "pulley_radius", pulley_where, "m");
       if (!(p.radius > 0.0))  // 0 would read as "no pulley"
-        refuse({file, pulley_where.path + "/pulley_radius"}, pulley->FirstChildElement("pulley_radius"),
-               format_number(p.radius), "a radius > 0 (m)");
+        refuse({file, pulley_where.path + "/pulley_radius"},
+               pulley->FirstChildElement("pulley_radius"), format_number(p.radius),
+               "a radius > 0 (m)");
       p.axis_world = vector_child(pulley, "cable_entry_vector", pulley_where, "a direction");
       cable.pulley = p;
       have_anchor = true;

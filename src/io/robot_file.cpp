@@ -127,8 +127,9 @@ model::RobotDescription parse_root(const YAML::Node& root, const std::string& fi
       p.radius =
           read_number_at_least(radius, child_path(pulley_path, "radius"), file, 0.0, true, "m");
       lines.note(child_path(pulley_path, "radius"), radius);
-      const YAML::Node axis = require(pulley, "axis", pulley_path, file,
-                                      "a list of 3 finite numbers (the entering cable's direction)");
+      const YAML::Node axis =
+          require(pulley, "axis", pulley_path, file,
+                  "a list of 3 finite numbers (the entering cable's direction)");
       p.axis_world = read_vector3(axis, child_path(pulley_path, "axis"), file);
       lines.note(child_path(pulley_path, "axis"), axis);
       c.pulley = p;

@@ -90,7 +90,8 @@ std::string workspace_summary_json(const WorkspaceRun& run) {
     j["feasible_positions"] = r.feasible_positions;
     j["orientations_per_position"] = poses / std::max(1LL, r.positions);
   }
-  if (run.settings.min_cable_clearance) j["min_cable_clearance"] = *run.settings.min_cable_clearance;
+  if (run.settings.min_cable_clearance)
+    j["min_cable_clearance"] = *run.settings.min_cable_clearance;
   j["robot"] = run.robot->name();
   j["robot_file"] = run.robot_file;
   static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
@@ -128,12 +129,12 @@ std::string workspace_report_md(const WorkspaceRun& run) {
   md += line;
   if (orientation_grid(r)) {
     // The volume counts positions, the share counts orientations: one number each.
-    std::snprintf(line, sizeof line,
-                  "- Positions: %lld; feasible in every one of their %lld orientations: %lld "
-                  "(the volume above); feasible orientations: %.1f %% of the poses.\n",
-                  r.positions, poses / std::max(1LL, r.positions), r.feasible_positions,
-                  poses > 0 ? 100.0 * static_cast<double>(r.feasible) / static_cast<double>(poses)
-                            : 0.0);
+    std::snprintf(
+        line, sizeof line,
+        "- Positions: %lld; feasible in every one of their %lld orientations: %lld "
+        "(the volume above); feasible orientations: %.1f %% of the poses.\n",
+        r.positions, poses / std::max(1LL, r.positions), r.feasible_positions,
+        poses > 0 ? 100.0 * static_cast<double>(r.feasible) / static_cast<double>(poses) : 0.0);
     md += line;
   }
   if (run.settings.min_cable_clearance) {

@@ -27,9 +27,9 @@ bool wrap_pulley(const Vector3& entry_point, const Vector3& axis, double radius,
   const double across_norm = across.norm();
   // On the axis the plane is undefined and every swivel angle gives the same length.
   const Vector3 e = across_norm > kMinCableLength_m ? Vector3(across / across_norm)
-                                                     : Vector3(axis.unitOrthogonal());
+                                                    : Vector3(axis.unitOrthogonal());
   const Vector3 centre = entry_point + radius * e;
-  const double b_e = across_norm - radius;  // (B − C)·e
+  const double b_e = across_norm - radius;     // (B − C)·e
   const double b_v = axis.dot(to_attachment);  // (B − C)·v
   const double squared_distance = b_e * b_e + b_v * b_v;
   const double squared_straight = squared_distance - radius * radius;

@@ -428,6 +428,7 @@ TEST(PreflightInterference, SwappedAnchorsAreRefusedNamingThePairAndTheTime) {
   const trajectory::LineTrajectory reference(pitched_paper_path(0.05, 0.05));
   PreflightSettings settings;
   settings.min_cable_clearance = 0.02;
+  settings.refuse_interference = true;  // as a scenario with `clearance`
   const PreflightReport swapped =
       preflight(model::RobotModel(swapped_standin()), reference, {}, settings);
   ASSERT_EQ(swapped.verdict, PreflightVerdict::refused) << swapped.summary();
@@ -445,7 +446,9 @@ TEST(PreflightInterference, SwappedAnchorsAreRefusedNamingThePairAndTheTime) {
   EXPECT_GT(designed.min_cable_clearance, 0.02);
   // Without a clearance the swapped robot on this path is not refused: its cables stay 7 mm
   // apart on one side of each other.
-  EXPECT_NE(preflight(model::RobotModel(swapped_standin()), reference, {}).failure,
+  PreflightSettings zero;
+  zero.refuse_interference = true;
+  EXPECT_NE(preflight(model::RobotModel(swapped_standin()), reference, {}, zero).failure,
             PreflightFailure::cable_interference);
 }
 
@@ -454,8 +457,10 @@ TEST(PreflightInterference, CablesPassingThroughEachOtherAreRefusedEvenWithoutCl
   // top and ground cables) touch at pitch 0 and change sides: they would have to pass through
   // each other. No sample needs to land on the touching instant.
   const trajectory::LineTrajectory reference(pitched_paper_path(-0.05, 0.05));
+  PreflightSettings zero;  // clearance 0, as a scenario with `clearance: 0`
+  zero.refuse_interference = true;
   const PreflightReport report =
-      preflight(model::RobotModel(test::standin_description()), reference, {});
+      preflight(model::RobotModel(test::standin_description()), reference, {}, zero);
   ASSERT_EQ(report.verdict, PreflightVerdict::refused) << report.summary();
   EXPECT_EQ(report.failure, PreflightFailure::cable_interference);
   EXPECT_NE(report.summary().find("cross each other"), std::string::npos) << report.summary();
@@ -464,9 +469,14 @@ TEST(PreflightInterference, CablesPassingThroughEachOtherAreRefusedEvenWithoutCl
   EXPECT_LE(pitch_before * report.failure_pose[4], 0.0);
   // A path that stays on one side passes.
   EXPECT_NE(preflight(model::RobotModel(test::standin_description()),
-                      trajectory::LineTrajectory(pitched_paper_path(0.02, 0.05)), {})
+                      trajectory::LineTrajectory(pitched_paper_path(0.02, 0.05)), {}, zero)
                 .failure,
             PreflightFailure::cable_interference);
+  // Without `clearance` (the library's default) the same finding is a warning naming the pair.
+  const PreflightReport warned =
+      preflight(model::RobotModel(test::standin_description()), reference, {});
+  EXPECT_NE(warned.failure, PreflightFailure::cable_interference);
+  EXPECT_NE(warned.interference_warning.find("cross each other"), std::string::npos);
 }
 
 }  // namespace

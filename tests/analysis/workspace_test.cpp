@@ -128,23 +128,31 @@ TEST(Workspace, FeasibleAndStaticTensionsAreTheDistributorsAtEveryPose) {
 namespace cdpr::analysis {
 namespace {
 
-// The least distance between two cables at a pose by sampling both segments (independent of the
-// closed-form segment distance), skipping pairs that share an end point.
-double sampled_clearance(const model::RobotModel& robot, const PoseVector& x) {
+// The least distance between two cables at a pose: points sampled along one segment, each
+// projected onto the other (independent of the closed-form segment distance); within half a
+// sample spacing of the truth. Pairs that share an end point are skipped.
+constexpr int kSamples = 4000;
+
+double point_segment_distance(const Vector3& p, const Vector3& a, const Vector3& b) {
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * (b - a))).norm();
+}
+
+double sampled_clearance(const model::RobotModel& robot, const PoseVector& x, double& spacing) {
   const model::PlatformPose pose = model::PlatformPose::from_vector(x);
-  const int m = robot.num_cables(), n = 200;
+  const int m = robot.num_cables();
   double best = INFINITY;
+  spacing = 0.0;
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j) {
       const Vector3 ai = robot.anchors_world().col(i), aj = robot.anchors_world().col(j);
       const Vector3 bi = pose.position_world + pose.rotation * robot.attachments_platform().col(i);
       const Vector3 bj = pose.position_world + pose.rotation * robot.attachments_platform().col(j);
       if ((ai - aj).norm() < 1e-9 || (bi - bj).norm() < 1e-9) continue;
-      for (int s = 0; s <= n; ++s)
-        for (int t = 0; t <= n; ++t)
-          best = std::min(best, ((bi + (ai - bi) * (s / double(n))) -
-                                 (bj + (aj - bj) * (t / double(n))))
-                                    .norm());
+      spacing = std::max(spacing, (ai - bi).norm() / kSamples);
+      for (int s = 0; s <= kSamples; ++s)
+        best =
+            std::min(best, point_segment_distance(bi + (ai - bi) * (s / double(kSamples)), bj, aj));
     }
   return best;
 }
@@ -156,8 +164,8 @@ TEST(WorkspaceClearance, RemovesExactlyThePosesWhereTwoCablesComeTooClose) {
   std::swap(d.cables[0].anchor_world, d.cables[1].anchor_world);
   const model::RobotModel robot(d);
   WorkspaceGrid grid;
-  grid.axes = {GridAxis{1.0, 3.0, 1.0},  GridAxis{-3.0, 3.0, 1.5}, GridAxis{3.0, 7.0, 2.0},
-               GridAxis{0.0, 0.0, 1.0},  GridAxis{0.05, 0.05, 1.0}, GridAxis{0.0, 0.0, 1.0}};
+  grid.axes = {GridAxis{1.0, 3.0, 1.0}, GridAxis{-3.0, 3.0, 1.5},  GridAxis{3.0, 7.0, 2.0},
+               GridAxis{0.0, 0.0, 1.0}, GridAxis{0.05, 0.05, 1.0}, GridAxis{0.0, 0.0, 1.0}};
   WorkspaceSettings plain;
   plain.threads = 1;
   plain.static_tensions = false;
@@ -166,18 +174,23 @@ TEST(WorkspaceClearance, RemovesExactlyThePosesWhereTwoCablesComeTooClose) {
   with.min_cable_clearance = minimum;
   const WorkspaceResult a = analyse_workspace(robot, grid, plain);
   const WorkspaceResult b = analyse_workspace(robot, grid, with);
-  int removed = 0;
+  int removed = 0, checked = 0;
   for (long long i = 0; i < grid.size(); ++i) {
     const WorkspacePoint &p = a.points[std::size_t(i)], &q = b.points[std::size_t(i)];
     EXPECT_TRUE(std::isnan(p.cable_clearance));  // not computed without the criterion
-    const double sampled = sampled_clearance(robot, grid.pose(i));
+    EXPECT_EQ(q.capacity_margin, p.capacity_margin);
+    removed += p.feasible && !q.feasible;
+    EXPECT_FALSE(q.feasible && !p.feasible);
+    double spacing = 0.0;
+    const double sampled = sampled_clearance(robot, grid.pose(i), spacing);
     // The exact distance is at most the sampled one and within the sampling's resolution.
     EXPECT_LE(q.cable_clearance, sampled + 1e-12);
-    EXPECT_GE(q.cable_clearance, sampled - 0.1);
-    if (std::abs(sampled - minimum) < 0.1) continue;  // too close to call by sampling
+    EXPECT_GE(q.cable_clearance, sampled - spacing);
+    if (std::abs(sampled - minimum) < spacing) continue;  // too close to call by sampling
+    ++checked;
     EXPECT_EQ(q.feasible, p.feasible && sampled >= minimum) << "pose " << i;
-    removed += p.feasible && !q.feasible;
   }
+  EXPECT_GT(checked, grid.size() / 2);
   EXPECT_GT(removed, 0);  // the known crossing does remove feasible poses
   EXPECT_EQ(b.feasible, a.feasible - removed);
 }
@@ -185,8 +198,8 @@ TEST(WorkspaceClearance, RemovesExactlyThePosesWhereTwoCablesComeTooClose) {
 TEST(WorkspaceOrientationGrid, CountsPositionsFeasibleInEveryOrientation) {
   const model::RobotModel robot(test::standin_description());
   WorkspaceGrid grid;
-  grid.axes = {GridAxis{1.0, 3.0, 1.0}, GridAxis{-2.0, 2.0, 2.0}, GridAxis{4.0, 6.0, 2.0},
-               GridAxis{-0.3, 0.3, 0.3}, GridAxis{0.0, 0.0, 1.0}, GridAxis{-0.4, 0.4, 0.4}};
+  grid.axes = {GridAxis{1.0, 3.0, 1.0},  GridAxis{-2.0, 2.0, 2.0}, GridAxis{4.0, 6.0, 2.0},
+               GridAxis{-0.1, 0.1, 0.1}, GridAxis{0.0, 0.0, 1.0},  GridAxis{-0.2, 0.2, 0.2}};
   WorkspaceSettings settings;
   settings.static_tensions = false;
   const WorkspaceResult r = analyse_workspace(robot, grid, settings);
@@ -207,7 +220,8 @@ TEST(WorkspaceOrientationGrid, CountsPositionsFeasibleInEveryOrientation) {
       }
   EXPECT_EQ(r.feasible_positions, expected);
   EXPECT_GT(r.feasible_positions, 0);
-  EXPECT_LT(r.feasible_positions * 9, r.feasible + 9 * r.positions);  // sanity of the counts
+  EXPECT_LT(r.feasible_positions, r.positions);  // both kinds of positions occur
+  EXPECT_LE(r.feasible_positions * 9, r.feasible);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // Robot file loader: the example loads; every malformed file throws a one-line InputError naming
 // the file, the line where it can, and the field; nothing crashes.
 #include "cdpr/io/robot_file.hpp"
-#include "cdpr/io/robot_file_writer.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +9,7 @@
 #include <fstream>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/robot_file_writer.hpp"
 #include "support/paths.hpp"
 
 namespace cdpr::io {

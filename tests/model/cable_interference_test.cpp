@@ -11,8 +11,8 @@
 namespace cdpr::model {
 namespace {
 
-double sampled_distance(const Vector3& p0, const Vector3& p1, const Vector3& q0,
-                        const Vector3& q1, int n) {
+double sampled_distance(const Vector3& p0, const Vector3& p1, const Vector3& q0, const Vector3& q1,
+                        int n) {
   double best = INFINITY;
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j <= n; ++j) {
@@ -28,11 +28,10 @@ TEST(SegmentDistance, AnalyticCases) {
   EXPECT_NEAR(segment_distance({-1, 0, 0}, {1, 0, 0}, {0.3, -1, 2}, {0.3, 1, 2}).distance, 2.0,
               1e-15);
   // Crossing: they intersect.
-  EXPECT_NEAR(segment_distance({-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}).distance, 0.0,
-              1e-15);
+  EXPECT_NEAR(segment_distance({-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}).distance, 0.0, 1e-15);
   // The lines cross but the segments do not: closest is an end point, distance to the corner.
-  EXPECT_NEAR(segment_distance({1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 2, 0}).distance,
-              std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(segment_distance({1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 2, 0}).distance, std::sqrt(2.0),
+              1e-15);
   // Parallel, overlapping: the lines' distance.
   EXPECT_NEAR(segment_distance({0, 0, 0}, {2, 0, 0}, {1, 0.5, 0}, {3, 0.5, 0}).distance, 0.5,
               1e-15);
@@ -83,8 +82,8 @@ TEST(CableClearance, IsTheLeastPairDistanceAndSkipsSharedPoints) {
       if (i == 4 && j == 5) continue;
       const Vector3 bi = pose.position_world + pose.rotation * d.cables[i].attachment_platform;
       const Vector3 bj = pose.position_world + pose.rotation * d.cables[j].attachment_platform;
-      best = std::min(best, sampled_distance(bi, d.cables[i].anchor_world, bj,
-                                             d.cables[j].anchor_world, 300));
+      best = std::min(
+          best, sampled_distance(bi, d.cables[i].anchor_world, bj, d.cables[j].anchor_world, 300));
     }
   EXPECT_LE(c.distance, best + 1e-12);
   EXPECT_GE(c.distance, best - 0.05);

@@ -84,14 +84,14 @@ TEST(PulleyKinematics, LengthsAndLeavingPointsAgreeWithARootSearchOnTheRim) {
     for (int i = 0; i < model.num_cables(); ++i) {
       const CableDescription& c = model.description().cables[static_cast<std::size_t>(i)];
       const Vector3 b = pose.position_world + pose.rotation * c.attachment_platform;
-      const Independent truth = by_root_search(c.anchor_world, c.pulley.axis_world,
-                                               c.pulley.radius, b);
+      const Independent truth =
+          by_root_search(c.anchor_world, c.pulley.axis_world, c.pulley.radius, b);
       EXPECT_NEAR(s.lengths[i], truth.length, 1e-9) << "robot " << k << " cable " << i;
       EXPECT_NEAR(s.wrap_angles[i], truth.wrap_angle, 1e-9);
       EXPECT_TRUE(matrices_near(s.leaving_points_world.col(i), truth.leaving_point, 1e-9));
       // u from the attachment to the leaving point, W built from it.
-      EXPECT_TRUE(matrices_near(s.unit_vectors.col(i), (truth.leaving_point - b).normalized(),
-                                1e-9));
+      EXPECT_TRUE(
+          matrices_near(s.unit_vectors.col(i), (truth.leaving_point - b).normalized(), 1e-9));
       wraps_past_half_pi += s.wrap_angles[i] > std::numbers::pi / 2 ? 1 : 0;
     }
   }
@@ -136,8 +136,8 @@ TEST(PulleyKinematics, WrapPastHalfATurnIsMeasuredOnTheRim) {
   const double R = 0.1;
   PulleyWrap wrap;
   ASSERT_TRUE(wrap_pulley(Vector3::Zero(), Vector3::UnitZ(), R, Vector3(0.05, 0.0, -5.0), wrap));
-  const Independent truth = by_root_search(Vector3::Zero(), Vector3::UnitZ(), R,
-                                           Vector3(0.05, 0.0, -5.0));
+  const Independent truth =
+      by_root_search(Vector3::Zero(), Vector3::UnitZ(), R, Vector3(0.05, 0.0, -5.0));
   EXPECT_GT(wrap.wrap_angle, std::numbers::pi);
   EXPECT_NEAR(wrap.wrap_angle, truth.wrap_angle, 1e-12);
   EXPECT_TRUE(matrices_near(wrap.leaving_point, truth.leaving_point, 1e-12));
@@ -198,8 +198,8 @@ TEST(PulleyKinematics, AttachmentInsideThePulleyIsRefused) {
   const RobotModel model(d);
   // Put attachment 0 half a radius from the entry point, in the pulley's plane.
   PlatformPose pose;
-  pose.position_world = d.cables[0].anchor_world + Vector3(0.25, 0.0, 0.0) -
-                        d.cables[0].attachment_platform;
+  pose.position_world =
+      d.cables[0].anchor_world + Vector3(0.25, 0.0, 0.0) - d.cables[0].attachment_platform;
   EXPECT_THROW(cable_state(model, pose), ArgumentError);
 }
 

@@ -8,8 +8,9 @@
 //!     collision with the frame and makes W undefined);
 //!   - no two cable segments closer than min_cable_clearance (model/cable_interference.hpp), and
 //!     no two cables passing through each other between consecutive samples (the sign of their
-//!     segments' volume flips with the closest points inside both): crossing cables are refused
-//!     even with clearance 0;
+//!     lines' signed distance flips with the closest points inside both): crossing cables are
+//!     refused even with clearance 0 — when refuse_interference (a scenario with `clearance`),
+//!     otherwise only reported in interference_warning;
 //!   - |cos pitch| > min_cos_pitch (the controllers' Euler-rate maps are singular at ±90°);
 //!   - static wrench feasibility: the min-norm tensions of tension::TensionDistributor, i.e. the
 //!     tensions the wrench-based controllers start from, satisfy W τ = −g within the limits
@@ -46,10 +47,10 @@ struct PreflightSettings {
   double min_cos_pitch = 1e-2;  //!< |cos pitch| at or below this is refused (≈ 0.57° off ±90°)
   //! m; two cables closer than this are refused (the scenario's `clearance`, default 0).
   double min_cable_clearance = 0.0;
-  //! false: an interference finding is only reported (PreflightReport::interference_warning),
-  //! not refused — what a scenario without a `clearance` key gets, because the shipped stand-in's
-  //! own cables touch (docs/geometry.md).
-  bool refuse_interference = true;
+  //! false (default): an interference finding is only reported
+  //! (PreflightReport::interference_warning), not refused — what a scenario without a
+  //! `clearance` key gets, because the shipped stand-in's own cables touch (docs/geometry.md).
+  bool refuse_interference = false;
   double thin_margin_fraction = 0.05;  //!< of min_i (τmax_i − τmin_i): below it, thin_margin
   //! Relative wrench error ‖Wτ + g‖ / max(1, ‖g‖) above which a distributor answer is not exact.
   double wrench_tolerance = 1e-6;

@@ -6,10 +6,9 @@
 //! Threads split the grid into contiguous blocks; every pose's result lands in its own slot, so
 //! the output is the same whatever the thread count.
 #include <array>
+#include <limits>
 #include <optional>
 #include <vector>
-
-#include <limits>
 
 #include "cdpr/analysis/capacity_margin.hpp"
 #include "cdpr/tension/tension_distribution.hpp"

@@ -12,8 +12,9 @@ namespace cdpr::io {
 //! lengths (m), wrench_matrix, mass_matrix, gravity_wrench (N, N·m), static_tensions (N),
 //! feasible, static_tension_case, static_wrench_error, unit_vectors, euler_singular,
 //! min_cable_clearance (m) and closest_cables (1-based pair; both null when no pair is checked),
-//! and with pulleys leaving_points (m per cable) and wrap_angles (rad) (see docs/interfaces.md). Pretty-printed with two-space indentation, no trailing newline.
-//! Throws InputError (field "pose") for a non-finite pose or one where a cable has zero length.
+//! and with pulleys leaving_points (m per cable) and wrap_angles (rad) (see docs/interfaces.md).
+//! Pretty-printed with two-space indentation, no trailing newline. Throws InputError (field "pose")
+//! for a non-finite pose or one where a cable has zero length.
 std::string inspect_json(const model::RobotModel& model, const PoseVector& x);
 
 }  // namespace cdpr::io

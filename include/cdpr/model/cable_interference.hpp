@@ -12,7 +12,7 @@
 
 namespace cdpr::model {
 
-//! Closest points of the segments P(s) = p0 + s·(p1 − p0) and Q(t) = q0 + t·(q1 − q0), s, t ∈ [0, 1].
+//! Closest points of the segments P(s) = p0 + s·(p1 − p0), Q(t) = q0 + t·(q1 − q0), s, t in [0, 1].
 struct SegmentDistance {
   double distance = 0.0;  //!< m, |P(s) − Q(t)| minimised over the two segments
   double s = 0.0;         //!< parameter of the closest point on the first segment

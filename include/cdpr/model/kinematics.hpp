@@ -18,10 +18,10 @@ namespace cdpr::model {
 //! Everything kinematic at one pose; sized once by make_cable_state(), then refilled in place.
 struct CableState {
   Matrix3X attachments_world;  //!< R·b_i (m, world frame, from the reference point)
-  Matrix3X vectors_world;       //!< L_i − (p + R·b_i), m (L_i = A_i without pulley)
-  VectorX lengths;              //!< l_i = |L_i − B_i| + r_i·wrap_i, m (|A_i − B_i| without pulley)
-  Matrix3X unit_vectors;        //!< u_i = vectors_world / |vectors_world|
-  Matrix6X wrench_matrix;       //!< W, 6×m
+  Matrix3X vectors_world;      //!< L_i − (p + R·b_i), m (L_i = A_i without pulley)
+  VectorX lengths;         //!< l_i = |L_i − B_i| + r_i·wrap_i, m (|A_i − B_i| without pulley)
+  Matrix3X unit_vectors;   //!< u_i = vectors_world / |vectors_world|
+  Matrix6X wrench_matrix;  //!< W, 6×m
   Matrix3X leaving_points_world;  //!< L_i, m, world frame: where the straight cable starts
   VectorX wrap_angles;            //!< rad in [0, 2π), the arc on the pulley (0 without pulley)
 };
@@ -30,8 +30,8 @@ struct CableState {
 struct PulleyWrap {
   Vector3 leaving_point = Vector3::Zero();  //!< m, the tangent point the straight cable starts at
   Vector3 centre = Vector3::Zero();         //!< m, the pulley's centre once swivelled
-  double wrap_angle = 0.0;                  //!< rad in [0, 2π), from the entry to the leaving point
-  double straight_length = 0.0;             //!< m, |leaving_point − attachment|
+  double wrap_angle = 0.0;       //!< rad in [0, 2π), from the entry to the leaving point
+  double straight_length = 0.0;  //!< m, |leaving_point − attachment|
 };
 
 //! The pulley's geometry for a cable entering at `entry_point` along the unit `axis` (its swivel

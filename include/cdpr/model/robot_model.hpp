@@ -13,13 +13,15 @@ namespace cdpr::model {
 //! at the fixed point `anchor_world` travelling along `axis_world`; the pulley turns about that
 //! axis to face the attachment, the cable wraps its rim and leaves tangentially (docs/geometry.md).
 struct PulleyDescription {
-  double radius = 0.0;                    //!< m, > 0 (0: no pulley)
-  Vector3 axis_world = Vector3::UnitZ();  //!< swivel axis = direction of the entering cable (any length > 0)
+  double radius = 0.0;  //!< m, > 0 (0: no pulley)
+  Vector3 axis_world =
+      Vector3::UnitZ();  //!< swivel axis = direction of the entering cable (any length > 0)
 };
 
 //! One cable: drawing point A_i (world frame) and attachment point B_i (platform frame).
 struct CableDescription {
-  Vector3 anchor_world = Vector3::Zero();  //!< A_i, m, world frame (the pulley's entry point if any)
+  Vector3 anchor_world =
+      Vector3::Zero();  //!< A_i, m, world frame (the pulley's entry point if any)
   Vector3 attachment_platform =
       Vector3::Zero();       //!< B_i, m, platform frame (from the reference point)
   double tension_min = 0.0;  //!< N
@@ -45,7 +47,8 @@ class RobotModel {
   //! Validates everything and throws cdpr::InputError naming the field (for example
   //! "platform.inertia" or "cables[3].anchor") with the value and what was expected: m ≥ 6
   //! cables, finite numbers, gravity ≥ 0, mass > 0, inertia symmetric positive definite,
-  //! 0 ≤ min < max tension, a pulley's radius > 0 and axis non-zero. Cables may share drawing points or attachment points.
+  //! 0 ≤ min < max tension, a pulley's radius > 0 and axis non-zero. Cables may share drawing
+  //! points or attachment points.
   explicit RobotModel(RobotDescription description);
 
   const RobotDescription& description() const noexcept { return description_; }
