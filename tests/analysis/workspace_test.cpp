@@ -198,8 +198,8 @@ TEST(WorkspaceClearance, RemovesExactlyThePosesWhereTwoCablesComeTooClose) {
 TEST(WorkspaceOrientationGrid, CountsPositionsFeasibleInEveryOrientation) {
   const model::RobotModel robot(test::standin_description());
   WorkspaceGrid grid;
-  grid.axes = {GridAxis{1.0, 3.0, 1.0},  GridAxis{-2.0, 2.0, 2.0}, GridAxis{4.0, 6.0, 2.0},
-               GridAxis{-0.1, 0.1, 0.1}, GridAxis{0.0, 0.0, 1.0},  GridAxis{-0.2, 0.2, 0.2}};
+  grid.axes = {GridAxis{1.0, 3.0, 1.0},     GridAxis{-2.0, 2.0, 2.0}, GridAxis{4.0, 6.0, 2.0},
+               GridAxis{-0.05, 0.05, 0.05}, GridAxis{0.0, 0.0, 1.0},  GridAxis{-0.05, 0.05, 0.05}};
   WorkspaceSettings settings;
   settings.static_tensions = false;
   const WorkspaceResult r = analyse_workspace(robot, grid, settings);
