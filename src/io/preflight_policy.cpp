@@ -62,8 +62,16 @@ void check_slack_elastic_cables(const Scenario& scenario, PreflightDecision& dec
 
 PreflightDecision preflight_scenario(const Scenario& scenario) {
   PreflightDecision decision;
-  decision.report =
-      analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
+  // Interference: a scenario that gives `clearance` refuses cables closer than it (crossing
+  // cables too); without it a finding is a warning (docs/geometry.md, "Interference").
+  analysis::PreflightSettings settings;
+  settings.min_cable_clearance = scenario.clearance;
+  settings.refuse_interference = scenario.clearance_given;
+  decision.report = analysis::preflight(*scenario.robot, *scenario.make_reference(),
+                                        scenario.tension, settings);
+  if (!decision.report.interference_warning.empty())
+    decision.warnings.push_back("pre-flight: " + decision.report.interference_warning +
+                                " (give the scenario a `clearance` to refuse this)");
   switch (decision.report.verdict) {
     case analysis::PreflightVerdict::ok:
       break;
