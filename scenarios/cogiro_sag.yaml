@@ -1,5 +1,5 @@
 # scenarios/cogiro.yaml on elastic cables with weight: 6 mm steel, 0.14 kg/m,
-# EA = 3e6 N, each cable an elastic catenary (docs/geometry_sag.md), on the stand-in's winches.
+# EA = 3e6 N, each cable an elastic catenary (docs/geometry.md), on the stand-in's winches.
 # The controllers' model keeps straight massless cables. scripts/sag_study.py varies the mass.
 robot: ../robots/cogiro.yaml
 control_period: 0.001

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""What sagging cables change (docs/geometry_sag.md): prints the docs' Markdown tables and draws
+"""What sagging cables change (docs/geometry.md): prints the docs' Markdown tables and draws
 docs/figures/sag_study.png.
 
     PYTHONPATH=build/python /usr/bin/python3 scripts/sag_study.py --out results/sag_study \

@@ -85,7 +85,7 @@ std::string timeseries_csv(const sim::Record& record) {
   const bool cable_tensions = record.has_cable_tensions;
   if (cable_tensions)
     for (int i = 1; i <= m; ++i) out += ",cable_tension_" + std::to_string(i);
-  // Sagging cables: each one's sag (m), docs/geometry_sag.md.
+  // Sagging cables: each one's sag (m), docs/geometry.md.
   const bool cable_sags = record.has_cable_sags;
   if (cable_sags)
     for (int i = 1; i <= m; ++i) out += ",cable_sag_" + std::to_string(i);

@@ -1,7 +1,7 @@
 #pragma once
 //! One sagging cable: Irvine's elastic catenary between a fixed end (the anchor, or wherever the
 //! cable leaves the frame) and the platform's attachment point, quasi-static
-//! (docs/geometry_sag.md). It knows nothing of robots beyond these two points.
+//! (docs/geometry.md). It knows nothing of robots beyond these two points.
 //!
 //! The cable has unstrained length L0 (m), weight w = ρ·g per unstrained metre (N/m) and axial
 //! stiffness EA (N; +∞ = inextensible). s ∈ [0, L0] runs along the unstrained cable from the anchor

@@ -21,7 +21,7 @@
 //! cable–platform modes, k = EA/l0, ρ the largest attachment distance from the CoM), and λ·h ≤ 1
 //! for the damping and friction rates λ (docs/plant.md).
 //!
-//! Sagging cables (mass_per_length > 0 for some cable, docs/geometry_sag.md): cable i is then an
+//! Sagging cables (mass_per_length > 0 for some cable, docs/geometry.md): cable i is then an
 //! elastic catenary (model/catenary.hpp) of unstrained length l0_i from its fixed end to B_i,
 //! solved quasi-statically at every evaluation of the dynamics (warm-started Newton, at most
 //! kCatenaryIterations steps). It pulls the platform with its end force, T_att = tension at the

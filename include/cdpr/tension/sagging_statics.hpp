@@ -2,7 +2,7 @@
 //! Static tensions with sagging cables: the tension distribution of eqs. 6–8 when each cable is an
 //! elastic catenary (model/catenary.hpp), so that it pulls the platform along its tangent at the
 //! attachment, not along the chord, and pulls its anchor harder (or softer) than the platform by
-//! about its weight times the rise (docs/geometry_sag.md).
+//! about its weight times the rise (docs/geometry.md).
 //!
 //! Fixed point: W from the cables' attachment directions → min-norm tensions τ (the distributor)
 //! → for each cable the unstrained length whose catenary pulls with τ_i → its new direction;
