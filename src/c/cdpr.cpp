@@ -16,6 +16,7 @@
 #include "cdpr/io/robot_file.hpp"
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/model/dynamics.hpp"
+#include "cdpr/model/forward_kinematics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/sim/delay_line.hpp"
 #include "cdpr/sim/rigid_plant.hpp"
@@ -166,12 +167,16 @@ struct cdpr_robot {
       : model(std::move(m)),
         cables(cdpr::model::make_cable_state(model)),
         distributor(model),
-        tensions(VectorX::Zero(model.num_cables())) {}
+        tensions(VectorX::Zero(model.num_cables())),
+        forward_kinematics(model),
+        measured_lengths(VectorX::Zero(model.num_cables())) {}
   cdpr::model::RobotModel model;
   cdpr::model::CableState cables;
   cdpr::model::DynamicsTerms dynamics;
   cdpr::tension::TensionDistributor distributor;
   VectorX tensions;
+  cdpr::model::ForwardKinematics forward_kinematics;  // refers to `model` (declared before it)
+  VectorX measured_lengths;
   ErrorText error;
 };
 
@@ -466,6 +471,46 @@ int cdpr_robot_static_tensions(cdpr_robot* r, const double pose[6], double* tens
         for (int i = 0; i < r->model.num_cables(); ++i) tensions[i] = r->tensions(i);
         if (result.kind != cdpr::tension::TensionCase::exact) {
           r->error.set("cdpr_robot_static_tensions: no tensions within the limits hold this pose");
+          return CDPR_ERROR_NUMERICAL;
+        }
+        return CDPR_OK;
+      },
+      r->error.text, sizeof(r->error.text));
+}
+
+int cdpr_robot_forward_kinematics(cdpr_robot* r, const double* lengths, const double guess[6],
+                                  double pose[6], double* max_residual, double covariance[36]) {
+  if (r == nullptr) return CDPR_ERROR_ARGUMENT;
+  return guarded(
+      [&]() -> int {
+        r->error.clear();
+        const int m = r->model.num_cables();
+        if (lengths == nullptr || pose == nullptr || !all_finite(lengths, m) ||
+            (guess != nullptr && !all_finite(guess, 6))) {
+          r->error.set("cdpr_robot_forward_kinematics: null or non-finite lengths, guess or pose");
+          return CDPR_ERROR_ARGUMENT;
+        }
+        for (int i = 0; i < m; ++i) r->measured_lengths(i) = lengths[i];
+        cdpr::model::PlatformPose start;
+        if (guess != nullptr) {
+          PoseVector x;
+          for (int i = 0; i < 6; ++i) x(i) = guess[i];
+          start = cdpr::model::PlatformPose::from_vector(x);
+        } else {
+          start = r->forward_kinematics.default_guess(r->measured_lengths);
+        }
+        const cdpr::model::ForwardKinematicsResult& result =
+            r->forward_kinematics.solve(r->measured_lengths, start);
+        for (int i = 0; i < 6; ++i) pose[i] = result.pose_vector(i);
+        if (max_residual != nullptr) *max_residual = result.max_residual;
+        if (covariance != nullptr)
+          for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j) covariance[6 * i + j] = result.covariance(i, j);
+        if (result.status != cdpr::model::ForwardKinematicsStatus::converged) {
+          r->error.set(result.status == cdpr::model::ForwardKinematicsStatus::ill_conditioned
+                           ? "cdpr_robot_forward_kinematics: the lengths do not determine the "
+                             "pose there (ill-conditioned)"
+                           : "cdpr_robot_forward_kinematics: did not converge");
           return CDPR_ERROR_NUMERICAL;
         }
         return CDPR_OK;

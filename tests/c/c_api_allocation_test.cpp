@@ -1,10 +1,13 @@
-// cdpr_controller_step (both state forms) and cdpr_robot_static_tensions allocate nothing: the
+// cdpr_controller_step (both state forms), cdpr_robot_static_tensions and a warm-started
+// cdpr_robot_forward_kinematics allocate nothing: the
 // counting allocator sees the shared library's heap use too (it binds to this program's malloc).
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "cdpr/c/cdpr.h"
+#include "cdpr/io/robot_file.hpp"
+#include "cdpr/model/kinematics.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/paths.hpp"
 
@@ -40,6 +43,9 @@ TEST_F(CApiAllocation, ControllerStepsAndStaticTensionsAllocateNothing) {
     std::vector<double> tensions(cdpr_controller_cable_count(c));
     cdpr_state s;
     ASSERT_EQ(cdpr_plant_reset(plant, &s), CDPR_OK);
+    const model::RobotModel model = io::load_robot(test::example_robot());
+    std::vector<double> lengths(model.num_cables());
+    double fk_pose[6];
     long total = 0;
     for (int k = 0; k < 300; ++k) {  // through the disturbance-free motion start
       const double t = k * cdpr_controller_period(c);
@@ -47,11 +53,16 @@ TEST_F(CApiAllocation, ControllerStepsAndStaticTensionsAllocateNothing) {
       double pose[6], twist[6], state[12];
       cdpr_plant_true_state(plant, pose, twist);
       for (int i = 0; i < 6; ++i) state[i] = pose[i], state[6 + i] = twist[i];  // ≈ rates near 0
+      PoseVector x;
+      for (int i = 0; i < 6; ++i) x(i) = pose[i];
+      const VectorX l = model::cable_state(model, model::PlatformPose::from_vector(x)).lengths;
+      for (int i = 0; i < model.num_cables(); ++i) lengths[i] = l(i);
       // From the very first step on (no warm-up).
       total += test::allocations_during([&] {
         cdpr_controller_step_state(c, t, &s, tensions.data());
         cdpr_controller_step(c, t, state, tensions.data());
         cdpr_robot_static_tensions(robot, pose, tensions.data());
+        cdpr_robot_forward_kinematics(robot, lengths.data(), pose, fk_pose, nullptr, nullptr);
       });
       ASSERT_EQ(cdpr_plant_advance(plant, t, tensions.data()), CDPR_OK);
     }

@@ -174,6 +174,46 @@ TEST(CApi, StaticTensionsBalanceGravityWithinTheLimits) {
   cdpr_robot_destroy(r);
 }
 
+// Forward kinematics through the C API returns the pose whose lengths were given (the C++
+// kinematics computes them), cold and warm started, with the library's covariance; bad input is
+// a status.
+TEST(CApi, ForwardKinematicsRecoversThePoseFromItsLengths) {
+  cdpr_robot* r = nullptr;
+  char error[256];
+  ASSERT_EQ(cdpr_robot_load(test::example_robot().c_str(), &r, error, sizeof error), CDPR_OK)
+      << error;
+  const model::RobotModel robot = io::load_robot(test::example_robot());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> lengths(robot.num_cables());
+  for (int k = 0; k < 20; ++k) {
+    PoseVector x;
+    x << 2.0 + 0.5 * u(rng), -0.5 + 1.0 * u(rng), 4.2 + 0.5 * u(rng), 0.05 * u(rng),
+        0.05 * u(rng), 0.05 * u(rng);
+    const VectorX l = model::cable_state(robot, model::PlatformPose::from_vector(x)).lengths;
+    for (int i = 0; i < robot.num_cables(); ++i) lengths[i] = l(i);
+    double pose[6], residual = -1.0, covariance[36];
+    ASSERT_EQ(cdpr_robot_forward_kinematics(r, lengths.data(), nullptr, pose, &residual, covariance),
+              CDPR_OK)
+        << cdpr_robot_last_error(r);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(pose[i], x(i), 1e-9) << "pose[" << i << "]";
+    EXPECT_LT(residual, 1e-9);
+    for (int i = 0; i < 6; ++i) EXPECT_GT(covariance[7 * i], 0.0);  // a positive diagonal
+    const double guess[6] = {x(0) + 0.01, x(1) - 0.01, x(2), 0, 0, 0};
+    ASSERT_EQ(cdpr_robot_forward_kinematics(r, lengths.data(), guess, pose, nullptr, nullptr),
+              CDPR_OK);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(pose[i], x(i), 1e-9);
+  }
+  double pose[6];
+  lengths[0] = std::nan("");
+  EXPECT_EQ(cdpr_robot_forward_kinematics(r, lengths.data(), nullptr, pose, nullptr, nullptr),
+            CDPR_ERROR_ARGUMENT);
+  EXPECT_NE(std::string(cdpr_robot_last_error(r)), "");
+  EXPECT_EQ(cdpr_robot_forward_kinematics(nullptr, lengths.data(), nullptr, pose, nullptr, nullptr),
+            CDPR_ERROR_ARGUMENT);
+  cdpr_robot_destroy(r);
+}
+
 TEST(CApi, PlantRefusesUseBeforeReset) {
   cdpr_plant* p = nullptr;
   char error[256];

@@ -118,6 +118,15 @@ int cdpr_robot_cable_count(const cdpr_robot* r);
  * CDPR_ERROR_NUMERICAL, with the least-squares tensions written, when no tensions within the
  * limits hold the pose exactly. */
 int cdpr_robot_static_tensions(cdpr_robot* r, const double pose[6], double* tensions);
+/* Forward kinematics (docs/kinematics.md): the pose [x y z roll pitch yaw] (m, rad) from the m
+ * measured cable lengths (m, as an encoder reads them: geometric length + length_offset).
+ * `guess`: the last pose (a warm start) or NULL for the default cold-start guess. Writes `pose`
+ * and, where not NULL, `max_residual` (m, max |l(pose) + offset - L|) and `covariance` (36,
+ * row-major, the pose's covariance per 1 m^2 of independent length-noise variance).
+ * Allocation-free with a guess. CDPR_ERROR_NUMERICAL, with the best pose found written, when it
+ * did not converge or the lengths do not determine the pose there (ill-conditioned). */
+int cdpr_robot_forward_kinematics(cdpr_robot* r, const double* lengths, const double guess[6],
+                                  double pose[6], double* max_residual, double covariance[36]);
 const char* cdpr_robot_last_error(const cdpr_robot* r);
 void cdpr_robot_destroy(cdpr_robot* r);
 
