@@ -496,11 +496,20 @@ TEST(CliImportCaspr, WritesARobotFileThatInspects) {
               -91.058 * 9.81, 1e-9);
 }
 
-TEST(CliImportCaspr, RefusesPulleysAndSeveralLinksInOneLineWithExit2) {
+TEST(CliImportCaspr, RefusesOtherPulleysAndSeveralLinksInOneLineWithExit2) {
   const fs::path dir = temp_dir("import_caspr_bad");
   const std::string out = (dir / "never.yaml").string();
+  // CAROCA's swivel pulleys import (base_rotating_pulley); a pulley kind cdpr does not model is
+  // refused by name.
+  std::string screw = slurp(caspr_fixture("CAROCA_cables.xml"));
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"<base_rotating_pulley>",
+                                                                     "<screw_drive_rotating_pulley>"},
+                                 {"</base_rotating_pulley>", "</screw_drive_rotating_pulley>"}})
+    for (std::size_t at = screw.find(from); at != std::string::npos; at = screw.find(from, at))
+      screw.replace(at, from.size(), to);
+  std::ofstream(dir / "screw_cables.xml") << screw;
   for (const std::string& args :
-       {"'" + caspr_fixture("CAROCA_bodies.xml") + "' '" + caspr_fixture("CAROCA_cables.xml") +
+       {"'" + caspr_fixture("CAROCA_bodies.xml") + "' '" + (dir / "screw_cables.xml").string() +
             "' --cable-set with_rotating_pulleys",
         "'" + caspr_fixture("two_links_bodies.xml") + "' '" + caspr_fixture("CoGiRo_cables.xml") + "'",
         "'" + caspr_fixture("CoGiRo_bodies.xml") + "' '" + caspr_fixture("CoGiRo_cables.xml") +

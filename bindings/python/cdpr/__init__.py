@@ -64,16 +64,24 @@ __all__ = [
 
 # The inspect keys whose values are arrays (the rest are a name, numbers and flags).
 _INSPECT_ARRAYS = ("pose", "lengths", "wrench_matrix", "mass_matrix", "gravity_wrench",
-                   "static_tensions", "unit_vectors")
+                   "static_tensions", "unit_vectors", "leaving_points", "wrap_angles")
+# Integer arrays: the closest pair of cables (1-based, as the CLI prints it).
+_INSPECT_INDEX_ARRAYS = ("closest_cables",)
 
 
 def _inspect(self, pose):
     """What `cdpr inspect` prints at pose [x y z roll pitch yaw] (m, rad), as a dict: the same
     keys, arrays as numpy arrays (lengths m, wrench_matrix (6, m), mass_matrix (6, 6) about the
-    reference point, gravity_wrench N and N·m, static_tensions N, unit_vectors (3, m))."""
+    reference point, gravity_wrench N and N·m, static_tensions N, unit_vectors (3, m),
+    min_cable_clearance m and closest_cables (2,) 1-based; with pulleys leaving_points (3, m) and
+    wrap_angles rad)."""
     out = _json.loads(self.inspect_json(pose))
     for key in _INSPECT_ARRAYS:
-        out[key] = _np.asarray(out[key], dtype=_np.float64)
+        if key in out:  # leaving_points and wrap_angles only for a robot with pulleys
+            out[key] = _np.asarray(out[key], dtype=_np.float64)
+    for key in _INSPECT_INDEX_ARRAYS:
+        if key in out:
+            out[key] = _np.asarray(out[key], dtype=_np.int64)
     return out
 
 

@@ -1,5 +1,6 @@
 """Likely unit slips are warned of, one line each, `cdpr: warning: FILE: FIELD: VALUE ... (did you
 mean ...?)`, by the CLI and as cdpr.PlausibilityWarning; the shipped files raise none."""
+import re
 import math
 import warnings
 
@@ -9,7 +10,9 @@ import yaml
 import cdpr
 from conftest import REPO, STANDIN, run_cli, short_paper_scenario
 
-SHIPPED = sorted((REPO / "robots").glob("*.yaml")) + sorted((REPO / "scenarios").glob("*.yaml"))
+# scenarios/ also holds the ladder's rung rules (ladder_rungs.yaml): a scenario has a robot.
+SHIPPED = sorted((REPO / "robots").glob("*.yaml")) + sorted(
+    p for p in (REPO / "scenarios").glob("*.yaml") if re.search(r"^robot:", p.read_text(), re.M))
 
 
 def in_millimetres(tmp_path):

@@ -1,6 +1,7 @@
 """Every shipped robot and scenario read with PyYAML (YAML 1.1: `6.0e9` and `7e-04` come back as
 strings) and given to robot_from_dict / scenario_from_dict is the robot / scenario the file loader
 reads."""
+import re
 import warnings
 
 import numpy as np
@@ -11,7 +12,9 @@ import cdpr
 from conftest import REPO
 
 ROBOTS = sorted((REPO / "robots").glob("*.yaml"))
-SCENARIOS = sorted((REPO / "scenarios").glob("*.yaml"))
+# scenarios/ also holds the ladder's rung rules (ladder_rungs.yaml): a scenario has a robot.
+SCENARIOS = sorted(p for p in (REPO / "scenarios").glob("*.yaml")
+                   if re.search(r"^robot:", p.read_text(), re.M))
 
 
 def test_pyyaml_reads_the_shipped_style_as_strings():
