@@ -68,10 +68,21 @@ def _label(axis_index):
     return f"{name} [{UNITS[name]}]"
 
 
-def _slice_levels(count):
-    if count <= MAX_SLICES:
-        return list(range(count))
-    return sorted({int(round(k * (count - 1) / (MAX_SLICES - 1))) for k in range(MAX_SLICES)})
+def _slice_levels(values, has_feasible, angular):
+    """Up to MAX_SLICES level indices, evenly spread over the levels that hold some feasible pose
+    (a plane with none shows nothing; all levels when none does), with the level nearest 0
+    always among them for an angle (yaw = 0 is the slice a reader looks for first)."""
+    candidates = [k for k in range(len(values)) if has_feasible[k]] or list(range(len(values)))
+    if len(candidates) <= MAX_SLICES:
+        chosen = list(candidates)
+    else:
+        last = len(candidates) - 1
+        chosen = sorted({candidates[int(round(k * last / (MAX_SLICES - 1)))] for k in range(MAX_SLICES)})
+    if angular:
+        zero = min(candidates, key=lambda k: abs(values[k]))
+        if zero not in chosen:
+            chosen[min(range(len(chosen)), key=lambda j: abs(chosen[j] - zero))] = zero
+    return sorted(set(chosen))
 
 
 def figure_slices(margin, axes, counts, summary, directory):
@@ -80,7 +91,11 @@ def figure_slices(margin, axes, counts, summary, directory):
         return None
     a, b = varying[0], varying[1]
     level_axis = varying[2] if len(varying) > 2 else None
-    levels = _slice_levels(counts[level_axis]) if level_axis is not None else [0]
+    if level_axis is not None:
+        has_feasible = np.moveaxis(margin >= 0.0, level_axis, 0).reshape(counts[level_axis], -1).any(axis=1)
+        levels = _slice_levels(axes[level_axis], has_feasible, UNITS[AXES[level_axis]] == "rad")
+    else:
+        levels = [0]
     finite = margin[np.isfinite(margin)]
     if finite.size == 0:
         return None
@@ -109,13 +124,20 @@ def figure_slices(margin, axes, counts, summary, directory):
                 pad = 0.05 * max(float(np.ptp(anchors[:, 0])), float(np.ptp(anchors[:, 1])), 1.0)
                 panel.set_xlim(min(axes[a][0], anchors[:, 0].min()) - pad, max(axes[a][-1], anchors[:, 0].max()) + pad)
                 panel.set_ylim(min(axes[b][0], anchors[:, 1].min()) - pad, max(axes[b][-1], anchors[:, 1].max()) + pad)
-        title = f"{AXES[level_axis]} = {axes[level_axis][level]:.3g} {UNITS[AXES[level_axis]]}" if level_axis is not None else ""
+        if level_axis is not None:
+            value = float(axes[level_axis][level])
+            span = float(np.ptp(axes[level_axis])) or 1.0
+            value = 0.0 if abs(value) < 1e-9 * span else value  # a grid's 5.55e-17 is 0
+            title = f"{AXES[level_axis]} = {value:.3g} {UNITS[AXES[level_axis]]}"
+        else:
+            title = ""
         panel.set_title(title)
         panel.set_xlabel(_label(a))
         panel.set_ylabel(_label(b))
         panel.set_aspect("equal" if (a, b) == (0, 1) else "auto")
     if (a, b) == (0, 1) and summary.get("anchors"):
-        panels[0][0].legend(loc="lower left", fontsize=8)
+        # Outside the panels: inside one it covers an anchor or part of the map.
+        panels[0][0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), fontsize=8)
     bar = figure.colorbar(image, ax=list(panels[0]), shrink=0.85)
     bar.set_label("capacity margin [N]")
     figure.suptitle(
@@ -166,7 +188,8 @@ def figure_boundary(margin, axes, counts, summary, directory):
         axis.set_major_locator(MaxNLocator(5))
     view.set_xlabel(_label(a))
     view.set_ylabel(_label(b))
-    view.set_zlabel(_label(c))
+    view.set_zlabel(_label(c), labelpad=12)  # clear of the tick labels
+    view.zaxis.set_tick_params(pad=4)
     figure.colorbar(points, ax=view, shrink=0.6, label=_label(c))
     view.set_title(f"{summary.get('robot', '')}: boundary of the feasible set ({ia.size} grid points)")
     _save(figure, directory, "workspace_boundary")

@@ -71,6 +71,23 @@ class BoundaryOfABall(unittest.TestCase):
                 for ext in ("png", "svg"):
                     self.assertGreater(os.path.getsize(os.path.join(directory, f"{name}.{ext}")), 1000)
 
+    def test_slices_show_yaw_zero_and_skip_levels_with_nothing_feasible(self):
+        # Nine yaws from -0.4 to 0.4 rad: four evenly spread picks miss 0 unless it is kept.
+        yaws = np.linspace(-0.4, 0.4, 9)
+        levels = cdpr_workspace._slice_levels(yaws, np.ones(9, dtype=bool), angular=True)
+        self.assertIn(4, levels)
+        self.assertLessEqual(len(levels), cdpr_workspace.MAX_SLICES)
+        # Heights: the top two planes hold no feasible pose, so no slice shows them.
+        heights = np.linspace(0.0, 5.5, 12)
+        feasible = heights < 4.6
+        levels = cdpr_workspace._slice_levels(heights, feasible, angular=False)
+        self.assertTrue(all(feasible[k] for k in levels), levels)
+        self.assertEqual(levels[0], 0)
+        self.assertEqual(levels[-1], int(np.nonzero(feasible)[0][-1]))
+        # Nothing feasible anywhere: the levels are still spread over the whole axis.
+        levels = cdpr_workspace._slice_levels(heights, np.zeros(12, dtype=bool), angular=False)
+        self.assertEqual((levels[0], levels[-1]), (0, 11))
+
     def test_a_truncated_csv_is_an_input_error(self):
         with tempfile.TemporaryDirectory() as directory:
             write_grid(directory, lambda x, y, z: 1.0, step=1.0)
