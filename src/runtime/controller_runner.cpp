@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 
 #include "cdpr/core/error.hpp"
@@ -21,10 +22,41 @@ ControlCycle::ControlCycle(control::Controller& controller, const trajectory::Tr
       config_(config),
       m_(robot_->num_cables()),
       duration_(config.duration < 0.0 ? reference.duration() : config.duration),
-      tensions_(VectorX::Zero(robot_->num_cables())) {
+      tensions_(VectorX::Zero(robot_->num_cables())),
+      forward_kinematics_(*robot_),
+      estimate_cables_(model::make_cable_state(*robot_)),
+      measured_lengths_(VectorX::Zero(robot_->num_cables())),
+      estimate_(model::PlatformPose::from_vector(reference.sample(0.0).pose)) {
   state_with_encoders_.cable_length_changes = VectorX::Zero(m_);
   state_with_encoders_.cable_length_change_rates = VectorX::Zero(m_);
   last_good_ = state_;
+  // Homing: the encoders read 0 at the start pose (what robot-sim and EncoderSensor do).
+  home_lengths_ = model::cable_state(*robot_, estimate_).lengths + robot_->length_offsets();
+}
+
+bool ControlCycle::estimate_from_encoders(const Measurement& measurement,
+                                          control::PlatformState& s) {
+  for (int i = 0; i < m_; ++i) measured_lengths_(i) = home_lengths_(i) + measurement.encoders[i];
+  const model::ForwardKinematicsResult& fk = forward_kinematics_.solve(measured_lengths_, estimate_);
+  if (!fk.converged) {
+    cause_ = fk.status == model::ForwardKinematicsStatus::ill_conditioned
+                 ? "measurement out of bounds: the encoder lengths do not determine the pose"
+                 : "measurement out of bounds: forward kinematics found no pose for the encoder "
+                   "lengths";
+    return false;
+  }
+  estimate_ = fk.pose;
+  s.pose = fk.pose;
+  s.pose_vector = fk.pose_vector;
+  // l̇ = −Wᵀ·ẋ: the twist that best explains the encoder rates (W has full row rank where FK
+  // is well conditioned).
+  model::compute_cable_state(*robot_, fk.pose, estimate_cables_);
+  const auto& W = estimate_cables_.wrench_matrix;
+  const Eigen::Map<const VectorX> rates(measurement.encoder_rates, m_);
+  const Matrix6 normal = W * W.transpose();
+  const Vector6 right = -(W * rates);
+  s.twist = normal.ldlt().solve(right);
+  return true;
 }
 
 void ControlCycle::keep_good(const control::PlatformState& state) {
@@ -41,20 +73,23 @@ CycleOutcome ControlCycle::fail(const char* format, double a, double b) {
 }
 
 bool ControlCycle::to_state(const Measurement& measurement, control::PlatformState*& state) {
-  if ((measurement.flags & kHasPose) == 0) {
-    cause_ = "measurement out of bounds: it has no pose (this runner needs pose and twist)";
+  const bool has_pose = (measurement.flags & kHasPose) != 0;
+  const bool encoders = (measurement.flags & kHasEncoders) != 0;
+  if (!has_pose && !encoders) {
+    cause_ = "measurement out of bounds: it has neither a pose nor encoders";
     return false;
   }
-  if (!measurement.pose.allFinite() || !measurement.twist.allFinite() ||
+  if ((has_pose && (!measurement.pose.allFinite() || !measurement.twist.allFinite())) ||
       !std::isfinite(measurement.time)) {
     cause_ = "measurement out of bounds: a number is not finite";
     return false;
   }
-  const bool encoders = (measurement.flags & kHasEncoders) != 0;
   control::PlatformState& s = encoders ? state_with_encoders_ : state_;
-  s.pose_vector = measurement.pose;
-  s.pose = model::PlatformPose::from_vector(measurement.pose);
-  s.twist = measurement.twist;
+  if (has_pose) {
+    s.pose_vector = measurement.pose;
+    s.pose = model::PlatformPose::from_vector(measurement.pose);
+    s.twist = measurement.twist;
+  }
   if (encoders) {
     for (int i = 0; i < m_; ++i) {
       if (!std::isfinite(measurement.encoders[i]) || !std::isfinite(measurement.encoder_rates[i])) {
@@ -64,6 +99,7 @@ bool ControlCycle::to_state(const Measurement& measurement, control::PlatformSta
       s.cable_length_changes(i) = measurement.encoders[i];
       s.cable_length_change_rates(i) = measurement.encoder_rates[i];
     }
+    if (!has_pose && !estimate_from_encoders(measurement, s)) return false;
   }
   state = &s;
   return true;

@@ -2,10 +2,12 @@
 // controller's own command, and turns each unsafe condition into its documented cause.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/scenario_file.hpp"
+#include "cdpr/model/kinematics.hpp"
 #include "cdpr/runtime/controller_runner.hpp"
 #include "support/paths.hpp"
 
@@ -77,10 +79,17 @@ TEST(ControlCycle, UnsafeMeasurementsStopWithTheirCause) {
   EXPECT_EQ(s.cycle.step(nan, c), CycleOutcome::safe_stop);
   EXPECT_NE(std::string(s.cycle.cause()).find("not finite"), std::string::npos);
 
-  Measurement no_pose = s.at_reference(0.5, 3);
-  no_pose.flags = kHasEncoders;
-  EXPECT_EQ(s.cycle.step(no_pose, c), CycleOutcome::safe_stop);
-  EXPECT_NE(std::string(s.cycle.cause()).find("no pose"), std::string::npos);
+  Measurement nothing = s.at_reference(0.5, 3);
+  nothing.flags = 0;
+  EXPECT_EQ(s.cycle.step(nothing, c), CycleOutcome::safe_stop);
+  EXPECT_NE(std::string(s.cycle.cause()).find("neither a pose nor encoders"), std::string::npos);
+
+  Measurement unreachable = s.at_reference(0.5, 3);
+  unreachable.flags = kHasEncoders;
+  for (int i = 0; i < 8; ++i) unreachable.encoders[i] = 50.0 * (i % 2 == 0 ? 1 : -1);
+  EXPECT_EQ(s.cycle.step(unreachable, c), CycleOutcome::safe_stop);
+  EXPECT_NE(std::string(s.cycle.cause()).find("forward kinematics"), std::string::npos)
+      << s.cycle.cause();
 
   Measurement wrong = s.at_reference(0.5, 4);
   wrong.cable_count = 6;
@@ -88,6 +97,39 @@ TEST(ControlCycle, UnsafeMeasurementsStopWithTheirCause) {
   EXPECT_NE(std::string(s.cycle.cause()).find("protocol mismatch"), std::string::npos);
   // The last good state is still the start's.
   EXPECT_EQ(s.cycle.last_good_time(), 0.0);
+}
+
+// A robot without a tracker sends encoders alone: the cycle finds the pose by forward
+// kinematics from the homed lengths and the twist from the encoder rates, and the controller
+// then commands exactly what it commands given that pose and twist.
+TEST(ControlCycle, EncodersAloneGiveThePoseAndTwistByForwardKinematics) {
+  CycleSetup s;
+  ASSERT_TRUE(s.cycle.start(s.at_reference(0.0, 0)));
+  const model::RobotModel& robot = *s.scenario.robot;
+  const model::CableState home =
+      model::cable_state(robot, model::PlatformPose::from_vector(s.reference->sample(0.0).pose));
+  PoseVector x = s.reference->sample(0.4).pose;
+  x += (PoseVector() << 2e-3, -1e-3, 1.5e-3, 2e-3, -1e-3, 3e-3).finished();  // off the reference
+  const TwistVector twist = (TwistVector() << 0.02, -0.01, 0.03, 0.01, 0.02, -0.015).finished();
+  const model::PlatformPose pose = model::PlatformPose::from_vector(x);
+  const model::CableState now = model::cable_state(robot, pose);
+  const VectorX rates = -now.wrench_matrix.transpose() * twist;
+  Measurement m = s.at_reference(0.4, 1);
+  m.flags = kHasEncoders;
+  m.pose.setConstant(std::nan(""));  // not valid, not read
+  for (int i = 0; i < 8; ++i) {
+    m.encoders[i] = now.lengths(i) - home.lengths(i);
+    m.encoder_rates[i] = rates(i);
+  }
+  control::PlatformState* state = nullptr;
+  ASSERT_TRUE(s.cycle.to_state(m, state)) << s.cycle.cause();
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(state->pose_vector(i), x(i), 1e-9) << "pose " << i;
+    EXPECT_NEAR(state->twist(i), twist(i), 1e-9) << "twist " << i;
+  }
+  Command c;
+  ASSERT_EQ(s.cycle.step(m, c), CycleOutcome::command) << s.cycle.cause();
+  EXPECT_NEAR(s.cycle.last_good_state().pose_vector(2), x(2), 1e-9);
 }
 
 TEST(UdpAddress, ParsesNumericIpv4AndRefusesTheRest) {

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/model/forward_kinematics.hpp"
+#include "cdpr/model/kinematics.hpp"
 #include "cdpr/runtime/protocol.hpp"
 #include "cdpr/runtime/safe_stop.hpp"
 #include "cdpr/runtime/udp.hpp"
@@ -60,12 +62,19 @@ class ControlCycle {
   double max_translation_error() const { return max_error_; }       //!< of the measured pose, m
   int num_cables() const { return m_; }
 
-  //! Fills `state` from a measurement's pose, twist and encoders; false (cause set) when it
-  //! has no pose or a number is not finite.
+  //! Fills `state` from a measurement's pose, twist and encoders; false (cause set) when a
+  //! number is not finite, or when it has neither a pose nor encoders. A measurement with
+  //! encoders and no pose (a robot without a tracker) gets its pose by forward kinematics from
+  //! the home lengths (the controllers' model at the reference's start pose, where the encoders
+  //! were homed) plus the encoders, warm-started from the last estimate, and its twist from the
+  //! encoder rates through l̇ = −Wᵀ·ẋ (least squares); a pose FK does not find is out of bounds.
   bool to_state(const Measurement& measurement, control::PlatformState*& state);
 
  private:
   CycleOutcome fail(const char* format, double a = 0.0, double b = 0.0);
+  //! The pose and twist of an encoders-only measurement into `s`; false (cause set) when FK
+  //! does not find a well-determined pose.
+  bool estimate_from_encoders(const Measurement& measurement, control::PlatformState& s);
   void keep_good(const control::PlatformState& state);
 
   control::Controller& controller_;
@@ -81,6 +90,11 @@ class ControlCycle {
   double max_error_ = 0.0;
   const char* cause_ = "";
   char cause_buffer_[256] = {0};
+  // Encoders without a pose (see to_state); sized in the constructor, nothing allocated after.
+  model::ForwardKinematics forward_kinematics_;
+  model::CableState estimate_cables_;
+  VectorX home_lengths_, measured_lengths_;
+  model::PlatformPose estimate_;
 };
 
 struct RealtimeReport {
