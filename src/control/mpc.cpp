@@ -49,6 +49,8 @@ std::string_view to_string(MpcTensionReference reference) {
       return "zero";
     case MpcTensionReference::static_pose:
       return "static";
+    case MpcTensionReference::dynamic:
+      return "dynamic";
   }
   return "unknown";
 }
@@ -79,8 +81,9 @@ void validate(const MpcSettings& s, double control_period) {
       s.prediction_model != MpcPredictionModel::ltv)
     fail("prediction_model must be lti or ltv");
   if (s.tension_reference != MpcTensionReference::zero &&
-      s.tension_reference != MpcTensionReference::static_pose)
-    fail("tension_reference must be zero or static_pose");
+      s.tension_reference != MpcTensionReference::static_pose &&
+      s.tension_reference != MpcTensionReference::dynamic)
+    fail("tension_reference must be zero, static_pose or dynamic");
   if (!(control_period > 0.0) || !std::isfinite(control_period))
     fail("control period must be finite and > 0 s, got " + format_number(control_period));
   // d̂ comes from the observer: offset-free needs one.
@@ -113,8 +116,10 @@ struct MpcController::Impl {
         distributor(*model) {
     stage_weights << settings.weight_pose, settings.weight_velocity;
     const bool ltv = settings.prediction_model == MpcPredictionModel::ltv;
-    const bool static_reference = settings.tension_reference == MpcTensionReference::static_pose;
-    if (ltv || static_reference) stage_cache.emplace(*model, dt, horizon, ltv, static_reference);
+    const bool static_reference = settings.tension_reference != MpcTensionReference::zero;
+    const bool dynamic_reference = settings.tension_reference == MpcTensionReference::dynamic;
+    if (ltv || static_reference)
+      stage_cache.emplace(*model, dt, horizon, ltv, static_reference, dynamic_reference);
     if (ltv) {
       varying_prediction.emplace(m, horizon);
       stage_models.assign(static_cast<std::size_t>(horizon), nullptr);
@@ -143,6 +148,10 @@ struct MpcController::Impl {
     guess.rows.setZero(n);
     result.x.setZero(n);
     if (settings.estimator == MpcEstimator::kalman) observer.emplace(*model, settings.observer, dt);
+    if (settings.drive) {
+      drive.emplace(*model, *settings.drive, dt);
+      command.setZero(m);
+    }
   }
 
   void set_previous(const VectorX& tau) { previous = tau; }
@@ -192,7 +201,7 @@ struct MpcController::Impl {
       const auto r = residual.segment<12>(12 * i);
       cost_constant += r.dot(stage_weights.cwiseProduct(r));
     }
-    if (settings.tension_reference == MpcTensionReference::static_pose) {
+    if (settings.tension_reference != MpcTensionReference::zero) {
       // τ_k acts towards the pose of t + (k+1)·Δt (stage k+1): there it holds the platform
       // against gravity and the assumed wrench d, W·τ_ref = −g − d.
       // With d ≠ 0 (offset-free) the limits-aware distribution of −(g + d), not W⁺·(−d) on top
@@ -286,6 +295,8 @@ struct MpcController::Impl {
   MpcStepTiming timing;
   std::optional<MpcObserver> observer;  //!< estimator = kalman
   double observer_time = 0.0;           //!< instant of the observer's estimate, s
+  std::optional<WinchDriveStage> drive;  //!< settings.drive
+  VectorX command;                       //!< the drive stage's tension command (N)
 };
 
 MpcController::MpcController(std::shared_ptr<const model::RobotModel> model, MpcSettings settings,
@@ -353,7 +364,8 @@ void MpcController::step(double t, const PlatformState& state,
   Impl& s = *impl_;
   using clock = std::chrono::steady_clock;
   const auto t_start = clock::now();
-  s.build(t, s.qp_state(t, state), reference);
+  const PlatformState& start = s.qp_state(t, state);
+  s.build(t, start, reference);
   const auto t_built = clock::now();
   if (s.settings.solver == MpcQpSolver::rate_limited) {
     // Hot start: the last plan shifted by one stage with its working set (the solver keeps both).
@@ -404,7 +416,12 @@ void MpcController::step(double t, const PlatformState& state,
   const double change = s.make_admissible(s.applied);
   const bool clipped = change > 1e-6 * std::max(1.0, s.model->tension_max().maxCoeff());
 
-  tensions = s.applied;
+  if (s.drive) {
+    s.drive->command(t, state, start, reference, s.applied, s.command);
+    tensions = s.command;
+  } else {
+    tensions = s.applied;
+  }
   diagnostics = ControlDiagnostics{};
   diagnostics.qp_status = s.result.status;
   diagnostics.qp_iterations = s.result.iterations;

@@ -27,6 +27,9 @@ void MpcObserverSettings::validate() const {
   check(initial_velocity_sigma, "initial_velocity_sigma", true, "m/s, rad/s");
   check(initial_force_sigma, "initial_force_sigma", true, "N");
   check(initial_moment_sigma, "initial_moment_sigma", true, "N*m");
+  if (delay_steps < 0 || delay_steps > 100)
+    throw ArgumentError("MpcObserverSettings: delay_steps must be in [0, 100], got " +
+                        std::to_string(delay_steps));
 }
 
 MpcObserver::MpcObserver(const model::RobotModel& model, const MpcObserverSettings& settings,
@@ -34,8 +37,11 @@ MpcObserver::MpcObserver(const model::RobotModel& model, const MpcObserverSettin
     : settings_(settings),
       time_step_(time_step),
       discretizer_(model, time_step, EulerPropagation::rate_map),
-      model_(discretizer_.make_model()) {
+      model_(discretizer_.make_model()),
+      carry_model_(discretizer_.make_model()) {
   settings_.validate();
+  command_ring_.assign(static_cast<std::size_t>(settings_.delay_steps + 1),
+                       VectorX::Zero(model.num_cables()));
 }
 
 void MpcObserver::reset(const PlatformState& measured, const Vector6& disturbance) {
@@ -48,13 +54,65 @@ void MpcObserver::reset(const PlatformState& measured, const Vector6& disturbanc
       Vector3::Constant(settings_.initial_force_sigma),
       Vector3::Constant(settings_.initial_moment_sigma);
   covariance_ = sigma.cwiseAbs2().asDiagonal();
+  ring_head_ = 0;
+  ring_filled_ = false;
   refresh_estimate();
 }
 
 void MpcObserver::update(const PlatformState& measured, const VectorX& applied_tensions) {
-  discretizer_.discretize(estimate_, model_);
-  predict(model_, applied_tensions);
+  if (settings_.delay_steps == 0) {
+    discretizer_.discretize(estimate_, model_);
+    predict(model_, applied_tensions);
+    correct(measured);
+    return;
+  }
+  if (applied_tensions.size() != static_cast<Eigen::Index>(command_ring_[0].size()))
+    throw ArgumentError("MpcObserver::update: need " + std::to_string(command_ring_[0].size()) +
+                        " tensions, got " + std::to_string(applied_tensions.size()));
+  // Until d + 1 tensions were sent the loop held the start-up one.
+  if (!ring_filled_) {
+    for (VectorX& c : command_ring_) c = applied_tensions;
+    ring_filled_ = true;
+  }
+  // The ring holds the last d + 1 tensions sent: this one replaces the oldest; the oldest left
+  // (at ring_head_) is the tension held over the period that ended at the measurement's instant,
+  // the d after it were sent since.
+  const int size = static_cast<int>(command_ring_.size());
+  command_ring_[static_cast<std::size_t>(ring_head_)] = applied_tensions;
+  ring_head_ = (ring_head_ + 1) % size;
+  PlatformState& filter_state = estimate_;  // the filter's own state, to discretise at
+  filter_state.pose_vector = state_.head<6>();
+  filter_state.pose.position_world = state_.head<3>();
+  filter_state.pose.rotation = rotation_from_rpy(state_.segment<3>(3));
+  filter_state.twist = state_.tail<6>();
+  discretizer_.discretize(filter_state, model_);
+  predict(model_, command_ring_[static_cast<std::size_t>(ring_head_)]);
   correct(measured);
+  propagate_over_delay();
+}
+
+void MpcObserver::propagate_over_delay() {
+  // The d tensions sent after the measurement's instant follow the oldest slot (ring_head_).
+  const int size = static_cast<int>(command_ring_.size());
+  carried_ = state_;
+  for (int j = 0; j < settings_.delay_steps; ++j) {
+    const VectorX& tau = command_ring_[static_cast<std::size_t>((ring_head_ + 1 + j) % size)];
+    estimate_.pose_vector = carried_.head<6>();
+    estimate_.pose.position_world = carried_.head<3>();
+    estimate_.pose.rotation = rotation_from_rpy(carried_.segment<3>(3));
+    estimate_.twist = carried_.tail<6>();
+    discretizer_.discretize(estimate_, carry_model_);
+    MpcState next = carry_model_.v;
+    next.noalias() += carry_model_.A * carried_;
+    next.noalias() += carry_model_.B * tau;
+    next.noalias() += carry_model_.Bd * disturbance_;
+    for (int a = 3; a < 6; ++a) next(a) = wrap_angle(next(a));
+    carried_ = next;
+  }
+  estimate_.pose_vector = carried_.head<6>();
+  estimate_.pose.position_world = carried_.head<3>();
+  estimate_.pose.rotation = rotation_from_rpy(carried_.segment<3>(3));
+  estimate_.twist = carried_.tail<6>();
 }
 
 void MpcObserver::predict(const DiscreteModel& model, const VectorX& applied_tensions) {

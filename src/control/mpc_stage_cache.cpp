@@ -6,12 +6,13 @@
 namespace cdpr::control::detail {
 
 MpcStageCache::MpcStageCache(const model::RobotModel& model, double time_step, int stages,
-                             bool models, bool tensions)
+                             bool models, bool tensions, bool dynamic)
     : model_(&model),
       time_step_(time_step),
       time_tolerance_(1e-6 * time_step),
       models_(models),
       tensions_(tensions),
+      dynamic_(dynamic),
       discretizer_(model, time_step, EulerPropagation::rate_map),
       distributor_(model),
       cables_(model::make_cable_state(model)) {
@@ -75,7 +76,14 @@ void MpcStageCache::compute(MpcStage& stage, double time, const trajectory::Traj
   }
   stage.wrench_matrix = *wrench_matrix;
   stage.gravity = *gravity;
-  distributor_.solve(*wrench_matrix, -*gravity, stage.static_tension);
+  if (dynamic_) {
+    // The wrench the cables add to g must also accelerate the platform along the reference.
+    const model::PlatformPose pose{stage.sample.pose.head<3>(), stage.sample.rotation};
+    model::compute_dynamics(*model_, pose, stage.sample.velocity, terms_);
+    stage.gravity.noalias() -= terms_.mass_matrix * stage.sample.acceleration;
+    stage.gravity -= terms_.coriolis_wrench;
+  }
+  distributor_.solve(*wrench_matrix, -stage.gravity, stage.static_tension);
   // W has full row rank wherever the robot can hold the platform: W·Wᵀ is positive definite.
   const Matrix6 gram = wrench_matrix->lazyProduct(wrench_matrix->transpose());
   stage.pseudo_inverse_t = Eigen::LDLT<Matrix6>(gram).solve(*wrench_matrix);

@@ -30,7 +30,8 @@ struct MpcStage {
   VectorX static_tension;
   //! (W⁺)ᵀ = (W·Wᵀ)⁻¹·W at the sample's pose (6×m), so that W⁺·f = pseudo_inverse_tᵀ·f.
   Matrix6X pseudo_inverse_t;
-  //! W and g at the sample's pose (only when the cache computes tensions).
+  //! W and g at the sample's pose (only when the cache computes tensions); with a dynamic
+  //! reference `gravity` is g − M·ẍ_d − C·ẋ_d, what the cables hold against besides d.
   Matrix6X wrench_matrix;
   Vector6 gravity = Vector6::Zero();
   //! The static tensions that hold −(g + holding_wrench) within the limits (see
@@ -43,8 +44,10 @@ class MpcStageCache {
  public:
   //! Stages k = 1 … `stages` (the horizon N); `models`: discretise each stage (LTV); `tensions`:
   //! the static tensions and W⁺ of each stage.
+  //! `dynamic` (with `tensions`): the reference tensions hold the inverse dynamics along the
+  //! reference, W·τ = M·ẍ_d + C·ẋ_d − g − d, instead of the static W·τ = −g − d.
   MpcStageCache(const model::RobotModel& model, double time_step, int stages, bool models,
-                bool tensions);
+                bool tensions, bool dynamic = false);
 
   //! Makes stage(k), k = 1 … N, hold reference time t + k·Δt; returns how many stages it had to
   //! compute (N after clear() or a jump in time, 1 on consecutive steps). Allocates nothing.
@@ -71,7 +74,7 @@ class MpcStageCache {
 
   const model::RobotModel* model_;
   double time_step_, time_tolerance_;
-  bool models_, tensions_;
+  bool models_, tensions_, dynamic_;
   std::vector<MpcStage> ring_;
   int head_ = 0;  //!< ring_[head_] is stage 1
   const trajectory::Trajectory* reference_ = nullptr;

@@ -271,14 +271,18 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
   read("initial_moment_sigma", o.initial_moment_sigma, true, "N*m");
 }
 
-control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables) {
+control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables,
+                              bool as_built) {
   const std::string path = "controllers.mpc";
-  check_keys(
-      node,
-      {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate", "model",
-       "tension_reference", "weight_tension_rate", "offset_free", "estimator", "kalman"},
-      path, file);
+  check_keys(node,
+             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate",
+              "model", "tension_reference", "weight_tension_rate", "offset_free", "estimator",
+              "kalman", "profile"},
+             path, file);
   control::MpcSettings s;
+  // With `profile: as_built` the required keys may be left to the profile (io::make_controller
+  // derives them); a key given is read and checked as always.
+  const auto given = [&](const char* key) { return !as_built || node[key].IsDefined(); };
   const long long max_horizon = std::min(kMaxHorizon, kMaxMpcVariables / cables);
   // One rule, one message, whatever the value. At least 2: with the prediction's discretisation
   // the pose one step ahead does not depend on τ₀, so a 1-step horizon cannot act on the pose.
@@ -287,24 +291,31 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
       "] (steps; at least " + std::to_string(kMinHorizon) +
       " so that the tensions act on a predicted pose, at most " + std::to_string(kMaxMpcVariables) +
       "/m for m = " + std::to_string(cables) + " cables: the dense QP has m*horizon variables)";
-  const YAML::Node horizon = require(node, "horizon", path, file, horizon_text);
-  const std::string horizon_field = child_path(path, "horizon");
-  long long steps = 0;
-  try {
-    steps = read_integer(horizon, horizon_field, file);
-  } catch (const InputError&) {
-    fail(horizon, horizon_field, horizon_text, file);
+  if (given("horizon")) {
+    const YAML::Node horizon = require(node, "horizon", path, file, horizon_text);
+    const std::string horizon_field = child_path(path, "horizon");
+    long long steps = 0;
+    try {
+      steps = read_integer(horizon, horizon_field, file);
+    } catch (const InputError&) {
+      fail(horizon, horizon_field, horizon_text, file);
+    }
+    if (steps < kMinHorizon || steps > max_horizon)
+      fail(horizon, horizon_field, horizon_text, file);
+    s.horizon = static_cast<int>(steps);
   }
-  if (steps < kMinHorizon || steps > max_horizon) fail(horizon, horizon_field, horizon_text, file);
-  s.horizon = static_cast<int>(steps);
-  s.weight_pose =
-      read_gain6(require(node, "weight_pose", path, file, "a number > 0 or a list of 6"),
-                 child_path(path, "weight_pose"), file, 0.0, true, "on pose errors");
-  s.weight_velocity =
-      read_gain6(require(node, "weight_velocity", path, file, "a number >= 0 or a list of 6"),
-                 child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors");
-  s.weight_tension = read_positive(node, "weight_tension", path, file, "1/N^2");
-  s.max_tension_rate = read_positive(node, "max_tension_rate", path, file, "N/s");
+  if (given("weight_pose"))
+    s.weight_pose =
+        read_gain6(require(node, "weight_pose", path, file, "a number > 0 or a list of 6"),
+                   child_path(path, "weight_pose"), file, 0.0, true, "on pose errors");
+  if (given("weight_velocity"))
+    s.weight_velocity =
+        read_gain6(require(node, "weight_velocity", path, file, "a number >= 0 or a list of 6"),
+                   child_path(path, "weight_velocity"), file, 0.0, false, "on velocity errors");
+  if (given("weight_tension"))
+    s.weight_tension = read_positive(node, "weight_tension", path, file, "1/N^2");
+  if (given("max_tension_rate"))
+    s.max_tension_rate = read_positive(node, "max_tension_rate", path, file, "N/s");
   // The MPC variants (docs/mpc.md); absent keys keep the paper's MPC.
   if (const YAML::Node model = optional(node, "model"); model.IsDefined()) {
     const std::string field = child_path(path, "model");
@@ -320,18 +331,22 @@ control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, l
   if (const YAML::Node reference = optional(node, "tension_reference"); reference.IsDefined()) {
     const std::string field = child_path(path, "tension_reference");
     const std::string expected =
-        "zero or static (what the tension penalty weight_tension measures tau from)";
+        "zero, static or dynamic (what the tension penalty weight_tension measures tau from)";
     const std::string text = reference.IsScalar() ? reference.Scalar() : std::string();
     if (text == "zero")
       s.tension_reference = control::MpcTensionReference::zero;
     else if (text == "static")
       s.tension_reference = control::MpcTensionReference::static_pose;
+    else if (text == "dynamic")
+      s.tension_reference = control::MpcTensionReference::dynamic;
     else
       fail(reference, field, expected, file);
   }
   if (const YAML::Node rate = optional(node, "weight_tension_rate"); rate.IsDefined())
     s.weight_tension_rate = read_number_at_least(rate, child_path(path, "weight_tension_rate"),
                                                  file, 0.0, false, "1/N^2, on tension changes");
+  // The profile's observer is a Kalman filter, so its `kalman:` keys are allowed beside it.
+  if (as_built) s.estimator = control::MpcEstimator::kalman;
   read_mpc_estimator(node, file, s);
   return s;
 }
@@ -398,8 +413,24 @@ Scenario parse_root(const YAML::Node& root, const std::string& file, const std::
     if (const YAML::Node n = optional(c, "pid_plus"); n.IsDefined())
       read_pid_plus(n, file, *sc.robot, sc.trajectory.start, sc.simulation.control_period, sc);
     if (const YAML::Node n = optional(c, "smc"); n.IsDefined()) sc.smc = read_smc(n, file);
-    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined())
-      sc.mpc = read_mpc(n, file, sc.robot->num_cables());
+    if (const YAML::Node n = optional(c, "mpc"); n.IsDefined()) {
+      if (const YAML::Node profile = optional(n, "profile"); profile.IsDefined()) {
+        if (!profile.IsScalar() || profile.Scalar() != "as_built")
+          fail(profile, "controllers.mpc.profile", "as_built (or no profile: the paper's MPC)",
+               file);
+        sc.mpc_as_built = true;
+        for (const auto& entry : n) {
+          const std::string key = entry.first.as<std::string>();
+          if (key == "kalman" && entry.second.IsMap()) {
+            for (const auto& sub : entry.second)
+              sc.mpc_explicit_keys.push_back("kalman." + sub.first.as<std::string>());
+          } else if (key != "profile") {
+            sc.mpc_explicit_keys.push_back(key);
+          }
+        }
+      }
+      sc.mpc = read_mpc(n, file, sc.robot->num_cables(), sc.mpc_as_built);
+    }
   }
   return sc;
 }

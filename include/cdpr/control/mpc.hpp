@@ -3,9 +3,11 @@
 //! horizon, so redundancy resolution, tension limits and tension-rate limits live in one QP.
 //! (Implementation and documentation: see src/control/mpc*.cpp and docs/mpc.md.)
 #include <memory>
+#include <optional>
 
 #include "cdpr/control/controller.hpp"
 #include "cdpr/control/mpc_observer.hpp"
+#include "cdpr/control/winch_drive_stage.hpp"
 #include "cdpr/qp/problem.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
 
@@ -31,10 +33,13 @@ enum class MpcTensionReference {
   static_pose,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the static min-norm tensions (within the
                 //!< limits) that hold the reference pose of t + (k+1)·Δt against g + d, d the
                 //!< prediction's disturbance wrench
+  dynamic,      //!< K_U·(τ_k − τ_ref,k), τ_ref,k the min-norm tensions (within the limits) of the
+                //!< inverse dynamics along the reference at t + (k+1)·Δt:
+                //!< W·τ_ref = M·ẍ_d + C·ẋ_d − g − d (feedforward of the acceleration)
 };
 
 std::string_view to_string(MpcPredictionModel model);       //!< "lti", "ltv"
-std::string_view to_string(MpcTensionReference reference);  //!< "zero", "static"
+std::string_view to_string(MpcTensionReference reference);  //!< "zero", "static", "dynamic"
 
 //! What the MPC builds its QP from (docs/mpc.md, "Estimator and offset-free MPC").
 enum class MpcEstimator {
@@ -66,6 +71,10 @@ struct MpcSettings {
   //! (v + Bd·d̂), so a constant push or model error leaves no steady-state error from d. Needs
   //! estimator = kalman.
   bool offset_free = false;
+  //! The winches the controller knows (`profile: as_built` on a plant with winches): the applied
+  //! tension goes through WinchDriveStage (inertia and friction feedforward, a damper on the
+  //! cables' stretch rate) before the winch drives. Absent (default): τ is sent as it is.
+  std::optional<WinchDriveSettings> drive;
 };
 
 //! Where the applied tension of a step came from (docs/mpc.md, "When the QP fails").

@@ -19,6 +19,8 @@
 #include "cdpr/control/controller.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 
+#include <vector>
+
 namespace cdpr::control {
 
 inline constexpr int kObserverStateSize = 18;  //!< [y; d]
@@ -49,9 +51,14 @@ struct MpcObserverSettings {
   double initial_velocity_sigma = 1.0e-3;
   double initial_force_sigma = 1.0e2;
   double initial_moment_sigma = 1.0e2;
+  //! Periods between a measurement and the tension computed from it (the loop's `delay_steps`,
+  //! >= 0). With d > 0 the filter runs at the measurement's instant and its estimate is carried
+  //! over the d periods since with the tensions already sent (a Smith predictor inside the
+  //! filter); 0 (default): the filter as before.
+  int delay_steps = 0;
 
   //! Throws cdpr::ArgumentError naming the field: position/orientation noise must be finite and
-  //! > 0, the others finite and ≥ 0 (initial σ > 0).
+  //! > 0, the others finite and ≥ 0 (initial σ > 0), delay_steps in [0, 100].
   void validate() const;
 };
 
@@ -74,9 +81,11 @@ class MpcObserver {
   void predict(const DiscreteModel& model, const VectorX& applied_tensions);
   void correct(const PlatformState& measured);
 
-  const MpcState& state() const { return state_; }             //!< ŷ = [p; rpy; ṗ; ω]
+  //! ŷ = [p; rpy; ṗ; ω] at the instant of the last measurement (delay_steps periods ago).
+  const MpcState& state() const { return state_; }
   const Vector6& disturbance() const { return disturbance_; }  //!< d̂ = [f; μ], N and N·m
-  //! ŷ as a PlatformState (rotation from the estimated angles; no encoders).
+  //! ŷ as a PlatformState (rotation from the estimated angles; no encoders), carried to now:
+  //! state() propagated over delay_steps periods with the tensions sent since.
   const PlatformState& estimated_state() const { return estimate_; }
   const ObserverMatrix& covariance() const { return covariance_; }  //!< P of [y; d]
   const MpcObserverSettings& settings() const { return settings_; }
@@ -86,6 +95,8 @@ class MpcObserver {
   void correct_with(const Eigen::Matrix<double, Rows, 1>& innovation,
                     const Eigen::Matrix<double, Rows, Rows>& noise);
   void refresh_estimate();
+  //! estimate_ ← state_ carried over the delay with the commands in the ring.
+  void propagate_over_delay();
 
   MpcObserverSettings settings_;
   double time_step_;
@@ -97,6 +108,12 @@ class MpcObserver {
   ObserverMatrix transition_ = ObserverMatrix::Identity();  //!< [A Bd; 0 I] (scratch)
   ObserverMatrix scratch_ = ObserverMatrix::Zero();
   PlatformState estimate_;
+  //! The last delay_steps + 1 tensions sent (N), oldest at ring_head_ (preallocated).
+  std::vector<VectorX> command_ring_;
+  int ring_head_ = 0;
+  bool ring_filled_ = false;
+  DiscreteModel carry_model_;  //!< scratch of propagate_over_delay()
+  MpcState carried_ = MpcState::Zero();
 };
 
 }  // namespace cdpr::control

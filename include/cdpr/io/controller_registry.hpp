@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "cdpr/control/controller.hpp"
+#include "cdpr/control/mpc_as_built.hpp"
 
 namespace cdpr::io {
 
@@ -26,5 +27,14 @@ std::span<const ControllerEntry> controller_registry();
 
 //! "pid_plus, smc, mpc": for help texts and error messages.
 std::string controller_names_text();
+
+//! What the scenario's controllers know of its plant: nominal winches and cables, the sensor's σ,
+//! `delay_steps` (docs/gains.md, "The as-built MPC").
+control::AsBuiltKnowledge as_built_knowledge(const Scenario& scenario);
+//! The MPC's settings under `profile: as_built`: control::as_built_mpc_settings() for the
+//! scenario's robot, start pose and plant, then the keys the file gives beside the profile.
+//! Throws cdpr::ArgumentError when the scenario has no MPC.
+control::MpcSettings as_built_mpc_settings(const Scenario& scenario,
+                                           control::AsBuiltDerivation* derivation = nullptr);
 
 }  // namespace cdpr::io

@@ -37,6 +37,11 @@ struct Scenario {
   std::optional<control::PidPlusResponse> pid_plus_response;
   std::optional<control::SlidingModeGains> smc;
   std::optional<control::MpcSettings> mpc;
+  //! `controllers.mpc.profile: as_built`: the MPC's settings are derived when it is built (from
+  //! the robot, `plant` and `delay_steps`; control::as_built_mpc_settings), except the keys the
+  //! file gives beside the profile (`mpc_explicit_keys`, e.g. "horizon", "kalman.force_rate").
+  bool mpc_as_built = false;
+  std::vector<std::string> mpc_explicit_keys;
   //! The robot as built (`plant`); absent: the ideal loop on `robot`.
   std::optional<sim::PlantSettings> plant;
   std::string plant_robot_path;  //!< plant.robot resolved, or empty

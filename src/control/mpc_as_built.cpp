@@ -1,0 +1,101 @@
+#include "cdpr/control/mpc_as_built.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "cdpr/analysis/cable_drum_modes.hpp"
+#include "cdpr/core/error.hpp"
+#include "cdpr/model/dynamics.hpp"
+#include "cdpr/model/kinematics.hpp"
+
+namespace cdpr::control {
+
+namespace {
+
+// The rule's constants (docs/gains.md, "The as-built MPC", says where each comes from).
+constexpr double kModeSeparation = 6.0;        // ω_c ≤ ω_mode / this
+constexpr double kSamplingSeparation = 20.0;   // ω_c ≤ ω_sample / this (ω_sample = 2π/Δt)
+constexpr double kDelaySeparation = 0.15;      // ω_c·(d + ½)·Δt ≤ this (phase lost to the delay)
+constexpr double kMaxBandwidth_hz = 12.0;      // the paper's world does not need more
+constexpr double kTensionRatePerMax = 60.0;    // max_tension_rate = this·τmax (the paper's 8e5/14e3)
+constexpr double kForceRateOfWeight = 2.0e-3;  // force_rate = this·m·g  N/√s
+constexpr double kExactSensorSigma = 1.0e-6;   // m, rad: an exact sensor still gets a σ
+
+}  // namespace
+
+MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVector& start,
+                                  const AsBuiltKnowledge& knowledge, double control_period,
+                                  AsBuiltDerivation* derivation) {
+  if (!(control_period > 0.0) || !std::isfinite(control_period))
+    throw ArgumentError("as_built_mpc_settings: control period must be > 0");
+  if (knowledge.delay_steps < 0)
+    throw ArgumentError("as_built_mpc_settings: delay_steps must be >= 0");
+  const model::PlatformPose pose = model::PlatformPose::from_vector(start);
+  AsBuiltDerivation d;
+  d.cable_drum_mode_hz = std::numeric_limits<double>::infinity();
+  if (knowledge.winch) {
+    analysis::WinchCableModel w{knowledge.winch->cable_stiffness, knowledge.winch->drum_radius,
+                                knowledge.winch->inertia};
+    d.cable_drum_mode_hz = analysis::cable_drum_modes(robot, pose, w).lowest_cable_drum_hz;
+  }
+  // Bandwidth: below the cable–drum mode, the sampling rate and the delay's phase.
+  const double dt = control_period;
+  double omega = 2.0 * std::numbers::pi * kMaxBandwidth_hz;
+  omega = std::min(omega, 2.0 * std::numbers::pi * d.cable_drum_mode_hz / kModeSeparation);
+  omega = std::min(omega, 2.0 * std::numbers::pi / dt / kSamplingSeparation);
+  omega = std::min(omega, kDelaySeparation / ((knowledge.delay_steps + 0.5) * dt));
+  d.bandwidth_hz = omega / (2.0 * std::numbers::pi);
+  d.kp_translation = omega * omega;
+  d.kd_translation = std::sqrt(2.0) * omega;
+
+  MpcSettings s;
+  // Weights: an LQR on the double integrator M·ë = f with cost q·e² + ρ·f² gives Kp = √(q/ρ)/M
+  // (per unit mass), Kd = √(2·Kp). The cost on f is the tension penalty seen through the min-norm
+  // tensions, ‖τ‖² = fᵀ(W·Wᵀ)⁻¹f: ρ = K_U/λ with λ the mean eigenvalue of W·Wᵀ's block. So
+  // q = (Kp·M)²·K_U/λ per axis, with M the mass (translation) or the principal inertias (rotation).
+  const model::CableState cables = model::cable_state(robot, pose);
+  model::DynamicsTerms terms;
+  model::compute_mass_and_gravity(robot, pose, terms);
+  const Matrix6 gram = cables.wrench_matrix * cables.wrench_matrix.transpose();
+  const double lambda_t = gram.topLeftCorner<3, 3>().trace() / 3.0;
+  const double lambda_r = gram.bottomRightCorner<3, 3>().trace() / 3.0;
+  const double inertia = terms.mass_matrix.bottomRightCorner<3, 3>().trace() / 3.0;
+  s.weight_tension = 2.0e-5;
+  const double kp = d.kp_translation;
+  const double qt = std::pow(kp * robot.mass(), 2) * s.weight_tension / lambda_t;
+  const double qr = std::pow(kp * inertia, 2) * s.weight_tension / lambda_r;
+  s.weight_pose << qt, qt, qt, qr, qr, qr;
+  s.weight_velocity.setZero();
+  s.max_tension_rate = kTensionRatePerMax * robot.tension_max().maxCoeff();
+  // Horizon: a quarter of the closed loop's period, at least 10 steps, at most 40.
+  const double quarter = 0.25 * 2.0 * std::numbers::pi / omega;
+  s.horizon = std::clamp(static_cast<int>(std::ceil(quarter / dt)), 10, 40);
+  s.prediction_model = MpcPredictionModel::ltv;
+  s.tension_reference = MpcTensionReference::dynamic;
+  s.offset_free = true;
+  s.estimator = MpcEstimator::kalman;
+  MpcObserverSettings& o = s.observer;
+  const bool exact = !(knowledge.position_noise > 0.0) && !(knowledge.orientation_noise > 0.0);
+  o.position_noise = knowledge.position_noise > 0.0 ? knowledge.position_noise : kExactSensorSigma;
+  o.orientation_noise =
+      knowledge.orientation_noise > 0.0 ? knowledge.orientation_noise : kExactSensorSigma;
+  // An exact sensor's twist is worth measuring; a noisy sensor's filtered difference is not.
+  o.velocity_noise = exact ? 1.0e-4 : 0.0;
+  o.force_rate = kForceRateOfWeight * robot.mass() * robot.gravity();
+  o.moment_rate = o.force_rate * std::sqrt(inertia / robot.mass());
+  o.initial_force_sigma = 0.1 * robot.mass() * robot.gravity();
+  o.initial_moment_sigma = o.initial_force_sigma * std::sqrt(inertia / robot.mass());
+  o.delay_steps = knowledge.delay_steps;
+  if (knowledge.winch) {
+    WinchDriveSettings drive;
+    drive.winch = *knowledge.winch;
+    s.drive = drive;
+  }
+  if (derivation) *derivation = d;
+  return s;
+}
+
+}  // namespace cdpr::control
