@@ -17,6 +17,7 @@ void print_progress(const sim::SimulationProgress& progress);
 struct InspectArgs {
   std::string robot;
   std::vector<double> pose;
+  std::string plant;  // --plant SCENARIO: its plant's cable–drum modes, the as-built MPC's rule
 };
 int run_inspect(const InspectArgs& args);
 

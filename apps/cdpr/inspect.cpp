@@ -1,9 +1,11 @@
 #include "cdpr/io/inspect.hpp"
 
 #include <cstdio>
+#include <optional>
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/io/robot_file.hpp"
+#include "cdpr/io/scenario_file.hpp"
 #include "commands.hpp"
 
 namespace cdpr::cli {
@@ -12,9 +14,11 @@ int run_inspect(const InspectArgs& args) {
   PoseVector x;
   for (int i = 0; i < 6; ++i) x[i] = args.pose[static_cast<std::size_t>(i)];
   const model::RobotModel robot = io::load_robot(args.robot);
+  std::optional<io::Scenario> plant;
+  if (!args.plant.empty()) plant = io::load_scenario(args.plant);
   std::string json;
   try {
-    json = io::inspect_json(robot, x);
+    json = io::inspect_json(robot, x, plant ? &*plant : nullptr);
   } catch (const InputError& e) {
     // The library's "pose" is the command line's --pose.
     throw InputError("--" + e.field(), e.value(), e.expected());

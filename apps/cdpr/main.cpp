@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   cmd_inspect->add_option("--pose", inspect.pose, "X Y Z ROLL PITCH YAW (m, rad)")
       ->required()
       ->expected(6);
+  cmd_inspect->add_option("--plant", inspect.plant,
+                          "scenario whose plant's winches give cable_drum_modes_hz (and, with "
+                          "profile: as_built, the MPC rule's choices)");
 
   SimulateArgs simulate;
   auto* cmd_sim =

@@ -19,9 +19,11 @@ namespace {
 constexpr double kModeSeparation = 6.0;        // ω_c ≤ ω_mode / this
 constexpr double kSamplingSeparation = 20.0;   // ω_c ≤ ω_sample / this (ω_sample = 2π/Δt)
 constexpr double kDelaySeparation = 0.15;      // ω_c·(d + ½)·Δt ≤ this (phase lost to the delay)
-constexpr double kMaxBandwidth_hz = 12.0;      // the paper's world does not need more
+constexpr double kMaxBandwidth_hz = 25.0;      // the paper's world does not need more
 constexpr double kTensionRatePerMax = 60.0;    // max_tension_rate = this·τmax (the paper's 8e5/14e3)
-constexpr double kForceRateOfWeight = 2.0e-3;  // force_rate = this·m·g  N/√s
+constexpr double kForceRateOfWeight = 5.0e-2;   // force_rate = this·m·g  N/√s
+constexpr double kObserverModeSeparation = 1.8;  // ω_o ≤ ω_mode / this
+constexpr int kMaxHorizon = 20;                   // steps: the cost of a step grows as N²·m
 constexpr double kExactSensorSigma = 1.0e-6;   // m, rad: an exact sensor still gets a σ
 
 }  // namespace
@@ -43,10 +45,11 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   }
   // Bandwidth: below the cable–drum mode, the sampling rate and the delay's phase.
   const double dt = control_period;
+  const double omega_mode = 2.0 * std::numbers::pi * d.cable_drum_mode_hz;
   double omega = 2.0 * std::numbers::pi * kMaxBandwidth_hz;
-  omega = std::min(omega, 2.0 * std::numbers::pi * d.cable_drum_mode_hz / kModeSeparation);
   omega = std::min(omega, 2.0 * std::numbers::pi / dt / kSamplingSeparation);
   omega = std::min(omega, kDelaySeparation / ((knowledge.delay_steps + 0.5) * dt));
+  omega = std::min(omega, omega_mode / kModeSeparation);
   d.bandwidth_hz = omega / (2.0 * std::numbers::pi);
   d.kp_translation = omega * omega;
   d.kd_translation = std::sqrt(2.0) * omega;
@@ -70,9 +73,9 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   s.weight_pose << qt, qt, qt, qr, qr, qr;
   s.weight_velocity.setZero();
   s.max_tension_rate = kTensionRatePerMax * robot.tension_max().maxCoeff();
-  // Horizon: a quarter of the closed loop's period, at least 10 steps, at most 40.
+  // Horizon: a quarter of the closed loop's period, at least 10 steps, at most kMaxHorizon.
   const double quarter = 0.25 * 2.0 * std::numbers::pi / omega;
-  s.horizon = std::clamp(static_cast<int>(std::ceil(quarter / dt)), 10, 40);
+  s.horizon = std::clamp(static_cast<int>(std::ceil(quarter / dt)), 10, kMaxHorizon);
   s.prediction_model = MpcPredictionModel::ltv;
   s.tension_reference = MpcTensionReference::dynamic;
   s.offset_free = true;
@@ -82,10 +85,28 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   o.position_noise = knowledge.position_noise > 0.0 ? knowledge.position_noise : kExactSensorSigma;
   o.orientation_noise =
       knowledge.orientation_noise > 0.0 ? knowledge.orientation_noise : kExactSensorSigma;
-  // An exact sensor's twist is worth measuring; a noisy sensor's filtered difference is not.
-  o.velocity_noise = exact ? 1.0e-4 : 0.0;
+  // The disturbance's random walk: a gust of a few % of the weight within ~0.1 s, whatever the
+  // robot (force_rate ∝ m·g); the sensor's σ then sets how fast the (optimal) filter follows it.
+  // On winches the filter must stay below the cable–drum mode: for M·ẍ = d, ḋ = white(q), the
+  // position measured with noise density R = σ²·Δt, the steady filter's poles sit at
+  // ω_o = (q/(M²·R))^(1/6), so √q ≤ M·ω_max³·σ·√Δt with ω_max = ω_mode/kObserverModeSeparation,
+  // and the twist is then estimated, not measured (the bound is for a pose measurement). An exact
+  // sensor without winches also measures the twist (a small σ).
+  o.velocity_noise = exact && !knowledge.winch ? 1.0e-4 : 0.0;
   o.force_rate = kForceRateOfWeight * robot.mass() * robot.gravity();
   o.moment_rate = o.force_rate * std::sqrt(inertia / robot.mass());
+  double omega_observer = std::pow(
+      o.force_rate * o.force_rate / (robot.mass() * robot.mass() * o.position_noise *
+                                     o.position_noise * dt),
+      1.0 / 6.0);
+  if (knowledge.winch) {
+    const double omega_max = omega_mode / kObserverModeSeparation;
+    const double cube = omega_max * omega_max * omega_max;
+    o.force_rate = std::min(o.force_rate, robot.mass() * cube * o.position_noise * std::sqrt(dt));
+    o.moment_rate = std::min(o.moment_rate, inertia * cube * o.orientation_noise * std::sqrt(dt));
+    omega_observer = std::min(omega_observer, omega_max);
+  }
+  d.observer_bandwidth_hz = omega_observer / (2.0 * std::numbers::pi);
   o.initial_force_sigma = 0.1 * robot.mass() * robot.gravity();
   o.initial_moment_sigma = o.initial_force_sigma * std::sqrt(inertia / robot.mass());
   o.delay_steps = knowledge.delay_steps;

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cdpr/analysis/cable_drum_modes.hpp"
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/controller_registry.hpp"
+#include "cdpr/io/scenario_file.hpp"
 #include "cdpr/core/rotation.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
@@ -42,6 +45,11 @@ std::string pose_text(const PoseVector& x) {
 }  // namespace
 
 std::string inspect_json(const model::RobotModel& robot, const PoseVector& x) {
+  return inspect_json(robot, x, nullptr);
+}
+
+std::string inspect_json(const model::RobotModel& robot, const PoseVector& x,
+                         const Scenario* plant_scenario) {
   static const char* const names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (int i = 0; i < 6; ++i)
     if (!std::isfinite(x[i]))
@@ -82,6 +90,39 @@ std::string inspect_json(const model::RobotModel& robot, const PoseVector& x) {
   j["unit_vectors"] = rows(cables.unit_vectors);
   const RpyRateMap rate_map = rpy_rates_from_angular_velocity(x.tail<3>());
   j["euler_singular"] = rate_map.singular;
+  if (plant_scenario != nullptr) {
+    const control::AsBuiltKnowledge known = as_built_knowledge(*plant_scenario);
+    if (known.winch) {
+      const analysis::CableDrumModes modes = analysis::cable_drum_modes(
+          robot, pose,
+          {known.winch->cable_stiffness, known.winch->drum_radius, known.winch->inertia});
+      j["cable_drum_modes_hz"] = list(modes.cable_drum_hz);
+      j["modes_hz"] = list(modes.frequencies_hz);
+      j["modes_drum_energy_share"] = list(modes.drum_energy_share);
+    } else {
+      j["cable_drum_modes_hz"] = nlohmann::ordered_json::array();
+    }
+    if (plant_scenario->mpc && plant_scenario->mpc_as_built) {
+      control::AsBuiltDerivation d;
+      const control::MpcSettings s = as_built_mpc_settings(*plant_scenario, &d);
+      nlohmann::ordered_json a;
+      a["cable_drum_mode_hz"] = std::isfinite(d.cable_drum_mode_hz)
+                                    ? nlohmann::ordered_json(d.cable_drum_mode_hz)
+                                    : nlohmann::ordered_json(nullptr);
+      a["bandwidth_hz"] = d.bandwidth_hz;
+      a["observer_bandwidth_hz"] = d.observer_bandwidth_hz;
+      a["kp_translation"] = d.kp_translation;
+      a["kd_translation"] = d.kd_translation;
+      a["horizon"] = s.horizon;
+      a["weight_pose"] = list(s.weight_pose);
+      a["weight_tension"] = s.weight_tension;
+      a["max_tension_rate"] = s.max_tension_rate;
+      a["force_rate"] = s.observer.force_rate;
+      a["delay_steps"] = s.observer.delay_steps;
+      a["drive"] = s.drive.has_value();
+      j["mpc_as_built"] = a;
+    }
+  }
   return j.dump(2);
 }
 

@@ -20,6 +20,7 @@ struct AsBuiltKnowledge {
 struct AsBuiltDerivation {
   double cable_drum_mode_hz = 0.0;  //!< lowest cable–drum mode at the start pose (inf: no winches)
   double bandwidth_hz = 0.0;        //!< ω_c/2π of the outer loop
+  double observer_bandwidth_hz = 0.0;  //!< ω_o/2π of the Kalman filter's disturbance estimate
   double kp_translation = 0.0;      //!< s⁻², the PD the weights act like (translation)
   double kd_translation = 0.0;      //!< s⁻¹
 };

@@ -15,4 +15,13 @@ namespace cdpr::io {
 //! Throws InputError (field "pose") for a non-finite pose or one where a cable has zero length.
 std::string inspect_json(const model::RobotModel& model, const PoseVector& x);
 
+struct Scenario;
+//! As above; with `plant_scenario` (`cdpr inspect --plant SCENARIO`) also the linearised
+//! platform + drums + elastic cables of its plant's nominal winches at x (analysis::
+//! cable_drum_modes): `cable_drum_modes_hz`, `modes_hz`, `modes_drum_energy_share` (empty
+//! `cable_drum_modes_hz` without winches), and with `profile: as_built` the rule's choices
+//! (`mpc_as_built`: bandwidth_hz, kp/kd_translation, horizon, weights; docs/gains.md).
+std::string inspect_json(const model::RobotModel& model, const PoseVector& x,
+                         const Scenario* plant_scenario);
+
 }  // namespace cdpr::io
