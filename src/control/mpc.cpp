@@ -148,8 +148,8 @@ struct MpcController::Impl {
     guess.rows.setZero(n);
     result.x.setZero(n);
     if (settings.estimator == MpcEstimator::kalman) observer.emplace(*model, settings.observer, dt);
-    if (settings.drive) {
-      drive.emplace(*model, *settings.drive, dt);
+    if (settings.drive.enabled) {
+      drive.emplace(*model, settings.drive, dt);
       command.setZero(m);
     }
   }

@@ -38,9 +38,9 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   const model::PlatformPose pose = model::PlatformPose::from_vector(start);
   AsBuiltDerivation d;
   d.cable_drum_mode_hz = std::numeric_limits<double>::infinity();
-  if (knowledge.winch) {
-    analysis::WinchCableModel w{knowledge.winch->cable_stiffness, knowledge.winch->drum_radius,
-                                knowledge.winch->inertia};
+  if (knowledge.has_winches) {
+    analysis::WinchCableModel w{knowledge.winch.cable_stiffness, knowledge.winch.drum_radius,
+                                knowledge.winch.inertia};
     d.cable_drum_mode_hz = analysis::cable_drum_modes(robot, pose, w).lowest_cable_drum_hz;
   }
   // Bandwidth: below the cable–drum mode, the sampling rate and the delay's phase.
@@ -92,14 +92,14 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   // ω_o = (q/(M²·R))^(1/6), so √q ≤ M·ω_max³·σ·√Δt with ω_max = ω_mode/kObserverModeSeparation,
   // and the twist is then estimated, not measured (the bound is for a pose measurement). An exact
   // sensor without winches also measures the twist (a small σ).
-  o.velocity_noise = exact && !knowledge.winch ? 1.0e-4 : 0.0;
+  o.velocity_noise = exact && !knowledge.has_winches ? 1.0e-4 : 0.0;
   o.force_rate = kForceRateOfWeight * robot.mass() * robot.gravity();
   o.moment_rate = o.force_rate * std::sqrt(inertia / robot.mass());
   double omega_observer = std::pow(
       o.force_rate * o.force_rate / (robot.mass() * robot.mass() * o.position_noise *
                                      o.position_noise * dt),
       1.0 / 6.0);
-  if (knowledge.winch) {
+  if (knowledge.has_winches) {
     const double omega_max = omega_mode / kObserverModeSeparation;
     const double cube = omega_max * omega_max * omega_max;
     o.force_rate = std::min(o.force_rate, robot.mass() * cube * o.position_noise * std::sqrt(dt));
@@ -110,10 +110,9 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   o.initial_force_sigma = 0.1 * robot.mass() * robot.gravity();
   o.initial_moment_sigma = o.initial_force_sigma * std::sqrt(inertia / robot.mass());
   o.delay_steps = knowledge.delay_steps;
-  if (knowledge.winch) {
-    WinchDriveSettings drive;
-    drive.winch = *knowledge.winch;
-    s.drive = drive;
+  if (knowledge.has_winches) {
+    s.drive.enabled = true;
+    s.drive.winch = knowledge.winch;
   }
   if (derivation) *derivation = d;
   return s;

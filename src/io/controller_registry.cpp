@@ -52,6 +52,7 @@ control::AsBuiltKnowledge as_built_knowledge(const Scenario& s) {
     w.viscous_friction = p.winches->viscous_friction;
     w.coulomb_friction = p.winches->coulomb_friction;
     w.coulomb_velocity = p.winches->coulomb_velocity;
+    k.has_winches = true;
     k.winch = w;
   }
   return k;

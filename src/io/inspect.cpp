@@ -92,10 +92,9 @@ std::string inspect_json(const model::RobotModel& robot, const PoseVector& x,
   j["euler_singular"] = rate_map.singular;
   if (plant_scenario != nullptr) {
     const control::AsBuiltKnowledge known = as_built_knowledge(*plant_scenario);
-    if (known.winch) {
+    if (known.has_winches) {
       const analysis::CableDrumModes modes = analysis::cable_drum_modes(
-          robot, pose,
-          {known.winch->cable_stiffness, known.winch->drum_radius, known.winch->inertia});
+          robot, pose, {known.winch.cable_stiffness, known.winch.drum_radius, known.winch.inertia});
       j["cable_drum_modes_hz"] = list(modes.cable_drum_hz);
       j["modes_hz"] = list(modes.frequencies_hz);
       j["modes_drum_energy_share"] = list(modes.drum_energy_share);
@@ -119,7 +118,7 @@ std::string inspect_json(const model::RobotModel& robot, const PoseVector& x,
       a["max_tension_rate"] = s.max_tension_rate;
       a["force_rate"] = s.observer.force_rate;
       a["delay_steps"] = s.observer.delay_steps;
-      a["drive"] = s.drive.has_value();
+      a["drive"] = s.drive.enabled;
       j["mpc_as_built"] = a;
     }
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cdpr/control/mpc.hpp"
+#include "cdpr/control/mpc_as_built.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
 #include "cdpr/qp/rate_limited_solver.hpp"
@@ -48,6 +49,43 @@ TEST_F(MpcAllocation, StepAllocatesNothingAfterReset) {
   const PlatformState s = test::to_platform_state(plant);
   EXPECT_EQ(test::allocations_during([&] { mpc.step(0.1, s, ref, tau, diag); }), 0);
   EXPECT_NE(diag.qp_status, qp::Status::solved);
+}
+
+TEST_F(MpcAllocation, TheAsBuiltStepAllocatesNothingAfterReset) {
+  // profile: as_built on winches with two periods of delay: the dynamic tension reference, the
+  // offset-free delay-aware Kalman filter (its command ring and carried estimate) and the winch
+  // drive stage (its encoders, l̈ along the reference, friction, damper).
+  const auto robot = test::standin_robot();
+  const trajectory::LineTrajectory ref(test::paper_trajectory());
+  AsBuiltKnowledge knowledge;
+  knowledge.has_winches = true;
+  knowledge.winch.cable_stiffness = VectorX::Constant(8, 2e6);
+  knowledge.winch.viscous_friction = 0.05;
+  knowledge.winch.coulomb_friction = 0.5;
+  knowledge.position_noise = knowledge.orientation_noise = 1e-5;
+  knowledge.delay_steps = 2;
+  MpcController mpc(robot, as_built_mpc_settings(*robot, ref.sample(0.0).pose, knowledge, 1e-3),
+                    1e-3);
+  test::RigidState plant;
+  plant.position = ref.sample(1.0).pose.head<3>();
+  plant.twist = ref.sample(1.0).velocity;
+  PlatformState s = test::to_platform_state(plant);
+  s.cable_length_changes = VectorX::Zero(8);
+  s.cable_length_change_rates = VectorX::Constant(8, 0.01);
+  mpc.reset(1.0, s, ref);
+  VectorX tau(8);
+  ControlDiagnostics diag;
+  long total = 0;
+  for (int k = 0; k < 100; ++k) {
+    const PlatformState p = test::to_platform_state(plant);
+    s.pose = p.pose;
+    s.pose_vector = p.pose_vector;
+    s.twist = p.twist;
+    total += test::allocations_during([&] { mpc.step(1.0 + k * 1e-3, s, ref, tau, diag); });
+    test::rk4_step(*robot, plant, tau, Vector6::Zero(), 1e-3);
+  }
+  EXPECT_EQ(total, 0);
+  EXPECT_EQ(diag.qp_status, qp::Status::solved);
 }
 
 TEST_F(MpcAllocation, TheVariantsStepAllocatesNothingAfterReset) {

@@ -74,7 +74,7 @@ struct MpcSettings {
   //! The winches the controller knows (`profile: as_built` on a plant with winches): the applied
   //! tension goes through WinchDriveStage (inertia and friction feedforward, a damper on the
   //! cables' stretch rate) before the winch drives. Absent (default): τ is sent as it is.
-  std::optional<WinchDriveSettings> drive;
+  WinchDriveSettings drive;
 };
 
 //! Where the applied tension of a step came from (docs/mpc.md, "When the QP fails").

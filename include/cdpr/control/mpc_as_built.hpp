@@ -10,7 +10,8 @@ namespace cdpr::control {
 
 //! What the controllers know of the robot as built.
 struct AsBuiltKnowledge {
-  std::optional<WinchDriveModel> winch;  //!< elastic cables on winches (`plant.winches`)
+  bool has_winches = false;              //!< elastic cables on winches (`plant.winches`)
+  WinchDriveModel winch;                 //!< their nominal values (with has_winches)
   double position_noise = 0.0;           //!< σ of the pose sensor, m (0: exact)
   double orientation_noise = 0.0;        //!< rad (0: exact)
   int delay_steps = 0;                   //!< periods between a measurement and its tension

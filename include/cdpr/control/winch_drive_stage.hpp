@@ -29,6 +29,8 @@ struct WinchDriveModel {
 };
 
 struct WinchDriveSettings {
+  //! Off (default): the tensions are sent as they are (the paper's MPC).
+  bool enabled = false;
   WinchDriveModel winch;
   //! Damping ratio of the drum on its cable that the stretch-rate damper targets (0: no damper).
   double damping_ratio = 0.5;
