@@ -52,9 +52,10 @@ CableDrumModes cable_drum_modes(const model::RobotModel& robot, const model::Pla
     out.drum_energy_share[j] = drums / (platform + drums);
     if (out.drum_energy_share[j] > 0.5) drum.push_back(out.frequencies_hz[j]);
   }
-  out.cable_drum_hz = Eigen::Map<const VectorX>(drum.data(), static_cast<Eigen::Index>(drum.size()));
-  out.lowest_cable_drum_hz =
-      drum.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(drum.begin(), drum.end());
+  out.cable_drum_hz =
+      Eigen::Map<const VectorX>(drum.data(), static_cast<Eigen::Index>(drum.size()));
+  out.lowest_cable_drum_hz = drum.empty() ? std::numeric_limits<double>::infinity()
+                                          : *std::min_element(drum.begin(), drum.end());
   return out;
 }
 

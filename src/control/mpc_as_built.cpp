@@ -16,15 +16,15 @@ namespace cdpr::control {
 namespace {
 
 // The rule's constants (docs/gains.md, "The as-built MPC", says where each comes from).
-constexpr double kModeSeparation = 6.0;        // ω_c ≤ ω_mode / this
-constexpr double kSamplingSeparation = 20.0;   // ω_c ≤ ω_sample / this (ω_sample = 2π/Δt)
-constexpr double kDelaySeparation = 0.15;      // ω_c·(d + ½)·Δt ≤ this (phase lost to the delay)
-constexpr double kMaxBandwidth_hz = 25.0;      // the paper's world does not need more
-constexpr double kTensionRatePerMax = 60.0;    // max_tension_rate = this·τmax (the paper's 8e5/14e3)
-constexpr double kForceRateOfWeight = 5.0e-2;   // force_rate = this·m·g  N/√s
+constexpr double kModeSeparation = 6.0;       // ω_c ≤ ω_mode / this
+constexpr double kSamplingSeparation = 20.0;  // ω_c ≤ ω_sample / this (ω_sample = 2π/Δt)
+constexpr double kDelaySeparation = 0.15;  // ω_c·(d + ½)·Δt ≤ this (phase lost to the delay)
+constexpr double kMaxBandwidth_hz = 25.0;  // the paper's world does not need more
+constexpr double kTensionRatePerMax = 60.0;  // max_tension_rate = this·τmax (the paper's 8e5/14e3)
+constexpr double kForceRateOfWeight = 5.0e-2;    // force_rate = this·m·g  N/√s
 constexpr double kObserverModeSeparation = 1.8;  // ω_o ≤ ω_mode / this
-constexpr int kMaxHorizon = 20;                   // steps: the cost of a step grows as N²·m
-constexpr double kExactSensorSigma = 1.0e-6;   // m, rad: an exact sensor still gets a σ
+constexpr int kMaxHorizon = 20;                  // steps: the cost of a step grows as N²·m
+constexpr double kExactSensorSigma = 1.0e-6;     // m, rad: an exact sensor still gets a σ
 
 }  // namespace
 
@@ -95,10 +95,10 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
   o.velocity_noise = exact && !knowledge.has_winches ? 1.0e-4 : 0.0;
   o.force_rate = kForceRateOfWeight * robot.mass() * robot.gravity();
   o.moment_rate = o.force_rate * std::sqrt(inertia / robot.mass());
-  double omega_observer = std::pow(
-      o.force_rate * o.force_rate / (robot.mass() * robot.mass() * o.position_noise *
-                                     o.position_noise * dt),
-      1.0 / 6.0);
+  double omega_observer =
+      std::pow(o.force_rate * o.force_rate /
+                   (robot.mass() * robot.mass() * o.position_noise * o.position_noise * dt),
+               1.0 / 6.0);
   if (knowledge.has_winches) {
     const double omega_max = omega_mode / kObserverModeSeparation;
     const double cube = omega_max * omega_max * omega_max;

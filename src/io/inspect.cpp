@@ -5,9 +5,9 @@
 
 #include "cdpr/analysis/cable_drum_modes.hpp"
 #include "cdpr/core/error.hpp"
+#include "cdpr/core/rotation.hpp"
 #include "cdpr/io/controller_registry.hpp"
 #include "cdpr/io/scenario_file.hpp"
-#include "cdpr/core/rotation.hpp"
 #include "cdpr/model/dynamics.hpp"
 #include "cdpr/model/kinematics.hpp"
 #include "cdpr/tension/tension_distribution.hpp"

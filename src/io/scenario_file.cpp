@@ -274,11 +274,11 @@ void read_mpc_estimator(const YAML::Node& node, const std::string& file, control
 control::MpcSettings read_mpc(const YAML::Node& node, const std::string& file, long long cables,
                               bool as_built) {
   const std::string path = "controllers.mpc";
-  check_keys(node,
-             {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate",
-              "model", "tension_reference", "weight_tension_rate", "offset_free", "estimator",
-              "kalman", "profile"},
-             path, file);
+  check_keys(
+      node,
+      {"horizon", "weight_pose", "weight_velocity", "weight_tension", "max_tension_rate", "model",
+       "tension_reference", "weight_tension_rate", "offset_free", "estimator", "kalman", "profile"},
+      path, file);
   control::MpcSettings s;
   // With `profile: as_built` the required keys may be left to the profile (io::make_controller
   // derives them); a key given is read and checked as always.

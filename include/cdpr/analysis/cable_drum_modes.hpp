@@ -15,8 +15,8 @@
 namespace cdpr::analysis {
 
 struct WinchCableModel {
-  VectorX cable_stiffness;   //!< EA per cable, N
-  double drum_radius = 0.0;  //!< r, m
+  VectorX cable_stiffness;    //!< EA per cable, N
+  double drum_radius = 0.0;   //!< r, m
   double drum_inertia = 0.0;  //!< J, kg·m² (motor + drum, at the drum)
 };
 

@@ -33,9 +33,9 @@ enum class MpcTensionReference {
   static_pose,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the static min-norm tensions (within the
                 //!< limits) that hold the reference pose of t + (k+1)·Δt against g + d, d the
                 //!< prediction's disturbance wrench
-  dynamic,      //!< K_U·(τ_k − τ_ref,k), τ_ref,k the min-norm tensions (within the limits) of the
-                //!< inverse dynamics along the reference at t + (k+1)·Δt:
-                //!< W·τ_ref = M·ẍ_d + C·ẋ_d − g − d (feedforward of the acceleration)
+  dynamic,  //!< K_U·(τ_k − τ_ref,k), τ_ref,k the min-norm tensions (within the limits) of the
+            //!< inverse dynamics along the reference at t + (k+1)·Δt:
+            //!< W·τ_ref = M·ẍ_d + C·ẋ_d − g − d (feedforward of the acceleration)
 };
 
 std::string_view to_string(MpcPredictionModel model);       //!< "lti", "ltv"

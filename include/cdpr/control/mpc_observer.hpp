@@ -16,10 +16,10 @@
 //! the tension applied over the last period, one Riccati step (time-varying gain: A and B change
 //! with the state), correct with the measurement. 18 states: a few 18×18 products per tick.
 //! Allocates nothing after construction.
+#include <vector>
+
 #include "cdpr/control/controller.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
-
-#include <vector>
 
 namespace cdpr::control {
 

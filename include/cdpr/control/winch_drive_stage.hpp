@@ -20,12 +20,12 @@ namespace cdpr::control {
 
 //! What the controller knows of its winches (nominal; `plant.cables` and `plant.winches`).
 struct WinchDriveModel {
-  VectorX cable_stiffness;          //!< EA per cable, N
-  double drum_radius = 0.05;        //!< r, m
-  double inertia = 0.01;            //!< J, kg·m²
-  double viscous_friction = 0.0;    //!< N·m·s/rad
-  double coulomb_friction = 0.0;    //!< N·m
-  double coulomb_velocity = 0.01;   //!< the datasheet's smoothing of the Coulomb sign, rad/s
+  VectorX cable_stiffness;         //!< EA per cable, N
+  double drum_radius = 0.05;       //!< r, m
+  double inertia = 0.01;           //!< J, kg·m²
+  double viscous_friction = 0.0;   //!< N·m·s/rad
+  double coulomb_friction = 0.0;   //!< N·m
+  double coulomb_velocity = 0.01;  //!< the datasheet's smoothing of the Coulomb sign, rad/s
 };
 
 struct WinchDriveSettings {
@@ -47,8 +47,7 @@ class WinchDriveStage {
   //! `tensions`: what the MPC wants (N); `measured`: its encoders; `estimate`: the pose and twist
   //! the MPC used (for l̇). Writes the tension command (N, clipped into the limits).
   void command(double t, const PlatformState& measured, const PlatformState& estimate,
-               const trajectory::Trajectory& reference, const VectorX& tensions,
-               VectorX& command);
+               const trajectory::Trajectory& reference, const VectorX& tensions, VectorX& command);
 
   //! b of the damper, N·s/m, per cable at the last command.
   const VectorX& damper() const { return damper_; }
@@ -59,8 +58,8 @@ class WinchDriveStage {
   const model::RobotModel& model_;
   WinchDriveSettings settings_;
   double dt_;
-  double reflected_mass_;      //!< J/r², kg
-  double coulomb_smoothing_;   //!< rad/s
+  double reflected_mass_;     //!< J/r², kg
+  double coulomb_smoothing_;  //!< rad/s
   model::CableState cables_, before_, after_;
   VectorX rates_, rates_before_, rates_after_, damper_;
 };
