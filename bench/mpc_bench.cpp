@@ -16,6 +16,7 @@
 // Noisy (BM_MpcStepNoisy, scenarios/paper_noisy.yaml): the paper scenario measured with 100 µm /
 // 100 µrad white pose noise and filtered-difference velocities (seed 1), recorded with and replayed
 // through the paper's MPC (/0) or the MPC with its Kalman filter (/1, the scenario's settings).
+// BM_MpcStepAsBuilt: profile: as_built on the ladder's winch rung, recorded and replayed.
 // BM_MpcObserverUpdate: one tick of the filter alone (discretise, predict, Riccati step, correct).
 //
 // Also: condensing (the QP build), model evaluation (discretisation), tension distribution, the
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "cdpr/control/mpc.hpp"
+#include "cdpr/control/mpc_as_built.hpp"
 #include "cdpr/control/mpc_prediction.hpp"
 #include "cdpr/control/mpc_time_varying_prediction.hpp"
 #include "cdpr/qp/dense_solver.hpp"
@@ -346,6 +348,70 @@ void BM_MpcStepNoisy(benchmark::State& st) {
       static_cast<double>(last.factor.appends + last.factor.removals) / steps;
 }
 BENCHMARK(BM_MpcStepNoisy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// profile: as_built on the ladder's winch rung (docs/mpc.md, "The MPC as built"): elastic cables
+// (EA 2e6 N) on winches with friction, 10 µm / 10 µrad noise, one period of delay; the rule picks
+// N = 20 and the delay-aware filter, dynamic reference and drive stage run every step.
+control::MpcSettings as_built_settings(const model::RobotModel& robot) {
+  control::AsBuiltKnowledge k;
+  k.has_winches = true;
+  k.winch.cable_stiffness = VectorX::Constant(robot.num_cables(), 2e6);
+  k.winch.viscous_friction = 0.05;
+  k.winch.coulomb_friction = 0.5;
+  k.position_noise = k.orientation_noise = 1e-5;
+  k.delay_steps = 1;
+  return control::as_built_mpc_settings(robot, test::paper_trajectory().start, k, kPeriod);
+}
+
+const Recording& as_built_recording() {
+  static Recording rec;
+  if (!rec.times.empty()) return rec;
+  rec.robot = test::standin_robot();
+  control::MpcController mpc(rec.robot, as_built_settings(*rec.robot), kPeriod);
+  Recorder recorder(mpc);
+  sim::PlantSettings plant;
+  plant.cables = sim::CableSettings{VectorX::Constant(rec.robot->num_cables(), 2e6), 2e3};
+  sim::WinchSettings winches;
+  winches.viscous_friction = 0.05;
+  winches.coulomb_friction = 0.5;
+  winches.max_torque = 1000.0;
+  plant.winches = winches;
+  plant.sensing = sim::SensingSettings{1e-5, 1e-5, 50.0};
+  plant.delay_steps = 1;
+  plant.seed = 1;
+  sim::RobotAsBuilt robot(plant, rec.robot, kPeriod);
+  sim::SimulationConfig config;
+  config.control_period = kPeriod;
+  config.substeps = 10;
+  config.disturbances.push_back({kGustStart, 0.1, (Vector6() << 55, 55, 550, 0, 0, 0).finished()});
+  sim::simulate(robot.loop(), rec.ref, recorder, config);
+  rec.times = std::move(recorder.times);
+  rec.states = std::move(recorder.states);
+  rec.initial = recorder.initial;
+  return rec;
+}
+
+void BM_MpcStepAsBuilt(benchmark::State& st) {
+  const Recording& rec = as_built_recording();
+  const control::MpcSettings settings = as_built_settings(*rec.robot);
+  Replay last;
+  std::vector<double> least;
+  for (auto _ : st) {
+    last = replay(rec, settings);
+    benchmark::DoNotOptimize(last.all_us.data());
+    if (least.empty()) least = last.all_us;
+    for (std::size_t k = 0; k < least.size(); ++k) least[k] = std::min(least[k], last.all_us[k]);
+  }
+  report(st, last.all_us, "all_");
+  report(st, least, "least_");
+  report(st, last.all_cpu_us, "all_cpu_");
+  st.counters["horizon"] = settings.horizon;
+  st.counters["iter_mean"] = last.iterations_sum / static_cast<double>(last.all_us.size());
+  st.counters["iter_max"] = last.iterations_max;
+  st.counters["unsolved"] = last.unsolved;
+  st.counters["kkt_max"] = last.kkt_max;
+}
+BENCHMARK(BM_MpcStepAsBuilt)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_MpcObserverUpdate(benchmark::State& st) {
   const Recording& rec = noisy_recording(true);
