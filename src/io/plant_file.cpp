@@ -51,11 +51,20 @@ std::shared_ptr<const model::RobotModel> read_true_robot(const YAML::Node& node,
 
 sim::RobotPerturbation read_perturb(const YAML::Node& node, const std::string& file) {
   const std::string path = "plant.perturb";
-  check_keys(node, {"mass_scale", "com_shift", "inertia_scale", "anchor_noise"}, path, file);
+  check_keys(node,
+             {"mass_scale", "com_shift", "inertia_scale", "anchor_noise", "cable_stiffness_scale",
+              "winch_inertia_scale", "friction_scale"},
+             path, file);
   sim::RobotPerturbation p;
   p.mass_scale = optional_number(node, "mass_scale", path, file, 1.0, true, "factor");
   p.inertia_scale = optional_number(node, "inertia_scale", path, file, 1.0, true, "factor");
   p.anchor_noise = optional_number(node, "anchor_noise", path, file, 0.0, false, "m");
+  p.cable_stiffness_scale =
+      optional_number(node, "cable_stiffness_scale", path, file, 1.0, true, "factor on EA");
+  p.winch_inertia_scale =
+      optional_number(node, "winch_inertia_scale", path, file, 1.0, true, "factor on J");
+  p.friction_scale =
+      optional_number(node, "friction_scale", path, file, 1.0, true, "factor on the frictions");
   if (const YAML::Node c = optional(node, "com_shift"); c.IsDefined())
     p.com_shift = read_vector3(c, child_path(path, "com_shift"), file);
   return p;

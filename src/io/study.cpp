@@ -84,6 +84,15 @@ nlohmann::ordered_json plant_json(const Scenario& s) {
                     {"com_shift", to_list(p.perturb->com_shift)},
                     {"inertia_scale", p.perturb->inertia_scale},
                     {"anchor_noise", p.perturb->anchor_noise}};
+  // The actuator scales only when set (scenario.json of earlier scenarios stays as it was).
+  if (p.perturb) {
+    const std::pair<const char*, double> scales[] = {
+        {"cable_stiffness_scale", p.perturb->cable_stiffness_scale},
+        {"winch_inertia_scale", p.perturb->winch_inertia_scale},
+        {"friction_scale", p.perturb->friction_scale}};
+    for (const auto& [key, value] : scales)
+      if (value != 1.0) j["perturb"][key] = value;
+  }
   if (p.cables)
     j["cables"] = {{"stiffness", to_list(p.cables->stiffness)}, {"damping", p.cables->damping}};
   if (p.winches)

@@ -35,8 +35,17 @@ RobotAsBuilt::RobotAsBuilt(const PlantSettings& settings,
   if (settings.cables.has_value() != settings.winches.has_value())
     throw ArgumentError("RobotAsBuilt: elastic cables and winches go together");
   if (settings.cables) {
-    auto elastic =
-        std::make_unique<ElasticPlant>(*true_robot_, *settings.cables, *settings.winches);
+    // The truth: the nominal actuators scaled by the perturbation (the controllers keep the
+    // nominal values).
+    CableSettings cables = *settings.cables;
+    WinchSettings winches = *settings.winches;
+    if (settings.perturb) {
+      cables.stiffness *= settings.perturb->cable_stiffness_scale;
+      winches.inertia *= settings.perturb->winch_inertia_scale;
+      winches.viscous_friction *= settings.perturb->friction_scale;
+      winches.coulomb_friction *= settings.perturb->friction_scale;
+    }
+    auto elastic = std::make_unique<ElasticPlant>(*true_robot_, cables, winches);
     elastic_ = elastic.get();
     plant_ = std::move(elastic);
     actuator_ =

@@ -8,8 +8,10 @@
 
 #include "cdpr/core/error.hpp"
 #include "cdpr/core/rotation.hpp"
+#include "cdpr/model/kinematics.hpp"
 #include "cdpr/sim/actuator.hpp"
 #include "cdpr/sim/delay_line.hpp"
+#include "cdpr/sim/elastic_plant.hpp"
 #include "cdpr/sim/random_source.hpp"
 #include "cdpr/sim/rigid_plant.hpp"
 #include "cdpr/sim/robot_as_built.hpp"
@@ -185,6 +187,50 @@ TEST(PerturbedRobot, IsTheBaseChangedAsStatedWithAnchorNoiseFromTheSeed) {
   EXPECT_GT(rms, 0.4 * 0.005);  // 24 draws of σ = 5 mm: the RMS is within a factor 2.5 of σ
   EXPECT_LT(rms, 2.5 * 0.005);
   EXPECT_EQ(a.attachments_platform(), base->attachments_platform());
+}
+
+}  // namespace
+}  // namespace cdpr::sim
+
+namespace cdpr::sim {
+namespace {
+
+// plant.perturb's actuator scales change the truth, not what the controllers know: with twice the
+// EA the same holding tensions come from a smaller stretch, T = 2·EA·(l − l0)/l0;
+// twice the drum inertia and friction halve, then restore, a drum's response to a torque step.
+TEST(RobotAsBuilt, ActuatorScalesChangeTheTrueCablesAndDrums) {
+  const auto robot = test::standin_robot();
+  PlantSettings nominal;
+  nominal.cables = CableSettings{VectorX::Constant(robot->num_cables(), 2e6), 0.0};
+  nominal.winches = WinchSettings{};
+  PlantSettings scaled = nominal;
+  scaled.perturb = RobotPerturbation{};
+  scaled.perturb->cable_stiffness_scale = 2.0;
+  scaled.perturb->winch_inertia_scale = 2.0;
+  RobotAsBuilt a(nominal, robot, 1e-3), b(scaled, robot, 1e-3);
+  const model::PlatformPose pose = model::PlatformPose::from_vector(test::paper_trajectory().start);
+  for (RobotAsBuilt* r : {&a, &b}) r->loop().plant->set_state(pose, TwistVector::Zero());
+  const auto& ea = dynamic_cast<const ElasticPlant&>(*a.loop().plant);
+  const auto& eb = dynamic_cast<const ElasticPlant&>(*b.loop().plant);
+  const VectorX lengths = model::cable_state(*robot, pose).lengths;
+  const VectorX stretch_a = lengths - ea.unstretched_lengths();
+  const VectorX stretch_b = lengths - eb.unstretched_lengths();
+  for (Eigen::Index i = 0; i < lengths.size(); ++i) {
+    const double l0a = lengths[i] - stretch_a[i], l0b = lengths[i] - stretch_b[i];
+    const double tension_a = 2e6 * stretch_a[i] / l0a, tension_b = 4e6 * stretch_b[i] / l0b;
+    EXPECT_NEAR(tension_b, tension_a, 1e-6 * tension_a) << "cable " << i;
+    EXPECT_LT(stretch_b[i], 0.51 * stretch_a[i]) << "cable " << i;
+  }
+  // One short period with an extra winding torque of 1 N·m on every drum: the drums of twice the
+  // inertia turn (to first order) half as far.
+  VectorX torque = ea.cable_tensions() * WinchSettings{}.drum_radius;
+  torque.array() += 1.0;
+  const VectorX torque_b = eb.cable_tensions() * WinchSettings{}.drum_radius + VectorX::Ones(8);
+  a.loop().plant->advance(0.0, 1e-5, 1, torque, {});
+  b.loop().plant->advance(0.0, 1e-5, 1, torque_b, {});
+  const VectorX moved_a = ea.unstretched_lengths() - (lengths - stretch_a);
+  const VectorX moved_b = eb.unstretched_lengths() - (lengths - stretch_b);
+  EXPECT_NEAR(moved_b[0] / moved_a[0], 0.5, 0.05);
 }
 
 }  // namespace

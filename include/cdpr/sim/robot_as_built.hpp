@@ -19,6 +19,11 @@ struct RobotPerturbation {
   Vector3 com_shift = Vector3::Zero();  //!< m, platform frame, added to the CoM
   double inertia_scale = 1.0;           //!< × inertia about the CoM
   double anchor_noise = 0.0;            //!< m, σ of an independent offset per anchor coordinate
+  //! The true actuators against the nominal `plant.cables` / `plant.winches` the controllers know
+  //! (a datasheet): × EA, × the drums' inertia, × both frictions (each > 0, default 1).
+  double cable_stiffness_scale = 1.0;
+  double winch_inertia_scale = 1.0;
+  double friction_scale = 1.0;
 };
 
 struct PlantSettings {
