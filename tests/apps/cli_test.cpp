@@ -122,6 +122,32 @@ TEST(CliInspect, PrintsTheContractJsonAndStaticTensionsHold) {
   }
 }
 
+TEST(CliInspect, WithAPlantPrintsTheCableDrumModesAndTheAsBuiltRule) {
+  // scenarios/as_built_mpc/paper_as_built.yaml: EA 2e6 N on drums of J/r² = 4 kg. Against a
+  // 1000 kg platform each cable–drum mode is near √(EA/l_i / 4 kg)/2π (l_i from `lengths`).
+  const std::string scenario =
+      (fs::path(cdpr::test::source_dir()) / "scenarios" / "as_built_mpc" / "paper_as_built.yaml")
+          .string();
+  const Output o = run("inspect '" + cdpr::test::example_robot() +
+                       "' --pose 2 -1 4 0 0 0 --plant '" + scenario + "'");
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["cable_drum_modes_hz"].size(), 8u);
+  ASSERT_EQ(j["modes_hz"].size(), 14u);
+  double shortest = 1e300;
+  for (const auto& l : j["lengths"]) shortest = std::min(shortest, l.get<double>());
+  const double fastest_alone = std::sqrt(2e6 / shortest / 4.0) / (2.0 * M_PI);
+  EXPECT_NEAR(j["cable_drum_modes_hz"][7].get<double>(), fastest_alone, 0.35 * fastest_alone);
+  const auto& rule = j["mpc_as_built"];
+  EXPECT_NEAR(rule["bandwidth_hz"].get<double>(), j["cable_drum_modes_hz"][0].get<double>() / 6.0,
+              1e-9);
+  EXPECT_EQ(rule["delay_steps"].get<int>(), 1);
+  EXPECT_TRUE(rule["drive"].get<bool>());
+  // Without --plant: none of these keys (the contract's output as before).
+  const Output plain = run("inspect '" + cdpr::test::example_robot() + "' --pose 2 -1 4 0 0 0");
+  EXPECT_FALSE(nlohmann::json::parse(plain.out).contains("cable_drum_modes_hz"));
+}
+
 TEST(CliInspect, BadRobotGivesOneLineNamingTheFieldAndExit2) {
   const fs::path d = temp_dir("bad_robot");
   std::string text = slurp(cdpr::test::example_robot());
