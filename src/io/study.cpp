@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cdpr/core/error.hpp"
+#include "cdpr/io/controller_registry.hpp"
 #include "cdpr/io/replay.hpp"
 #include "cdpr/io/results.hpp"
 #include "cdpr/sim/robot_as_built.hpp"
@@ -186,18 +187,27 @@ std::string scenario_json(const Scenario& s, double trajectory_duration) {
                 {"boundary_translation", s.smc->boundary_translation},
                 {"boundary_rotation", s.smc->boundary_rotation}};
   if (s.mpc) {
-    c["mpc"] = {{"horizon", s.mpc->horizon},
-                {"weight_pose", to_list(s.mpc->weight_pose)},
-                {"weight_velocity", to_list(s.mpc->weight_velocity)},
-                {"weight_tension", s.mpc->weight_tension},
-                {"max_tension_rate", s.mpc->max_tension_rate},
-                {"model", std::string(control::to_string(s.mpc->prediction_model))},
-                {"tension_reference", std::string(control::to_string(s.mpc->tension_reference))},
-                {"weight_tension_rate", s.mpc->weight_tension_rate}};
+    // profile: as_built: the settings the run used, derived for this scenario's plant.
+    const bool derived = s.mpc_as_built;
+    const control::MpcSettings used = derived ? as_built_mpc_settings(s) : *s.mpc;
+    const control::MpcSettings* mpc = &used;
+    c["mpc"] = {{"horizon", mpc->horizon},
+                {"weight_pose", to_list(mpc->weight_pose)},
+                {"weight_velocity", to_list(mpc->weight_velocity)},
+                {"weight_tension", mpc->weight_tension},
+                {"max_tension_rate", mpc->max_tension_rate},
+                {"model", std::string(control::to_string(mpc->prediction_model))},
+                {"tension_reference", std::string(control::to_string(mpc->tension_reference))},
+                {"weight_tension_rate", mpc->weight_tension_rate}};
+    if (derived) {
+      c["mpc"]["profile"] = "as_built";
+      c["mpc"]["delay_steps"] = mpc->observer.delay_steps;
+      c["mpc"]["winch_drive"] = mpc->drive.enabled;
+    }
     // The estimator options only when set (they have many fields and no paper counterpart).
-    if (s.mpc->offset_free) c["mpc"]["offset_free"] = true;
-    if (s.mpc->estimator == control::MpcEstimator::kalman) {
-      const control::MpcObserverSettings& o = s.mpc->observer;
+    if (mpc->offset_free) c["mpc"]["offset_free"] = true;
+    if (mpc->estimator == control::MpcEstimator::kalman) {
+      const control::MpcObserverSettings& o = mpc->observer;
       c["mpc"]["estimator"] = "kalman";
       c["mpc"]["kalman"] = {{"position_noise", o.position_noise},
                             {"orientation_noise", o.orientation_noise},
