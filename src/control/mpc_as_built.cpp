@@ -21,10 +21,11 @@ constexpr double kSamplingSeparation = 20.0;  // ω_c ≤ ω_sample / this (ω_s
 constexpr double kDelaySeparation = 0.15;  // ω_c·(d + ½)·Δt ≤ this (phase lost to the delay)
 constexpr double kMaxBandwidth_hz = 25.0;  // the paper's world does not need more
 constexpr double kTensionRatePerMax = 60.0;  // max_tension_rate = this·τmax (the paper's 8e5/14e3)
-constexpr double kForceRateOfWeight = 5.0e-2;    // force_rate = this·m·g  N/√s
-constexpr double kObserverModeSeparation = 1.8;  // ω_o ≤ ω_mode / this
-constexpr int kMaxHorizon = 20;                  // steps: the cost of a step grows as N²·m
-constexpr double kExactSensorSigma = 1.0e-6;     // m, rad: an exact sensor still gets a σ
+constexpr double kForceRateOfWeight = 5.0e-2;      // force_rate = this·m·g  N/√s
+constexpr double kObserverModeSeparation = 1.8;    // ω_o ≤ ω_mode / this
+constexpr double kEstimateNoiseOfWeight = 0.0138;  // κ: ω_o ≤ √(κ·g/σ)
+constexpr int kMaxHorizon = 20;                    // steps: the cost of a step grows as N²·m
+constexpr double kExactSensorSigma = 1.0e-6;       // m, rad: an exact sensor still gets a σ
 
 }  // namespace
 
@@ -99,6 +100,22 @@ MpcSettings as_built_mpc_settings(const model::RobotModel& robot, const PoseVect
       std::pow(o.force_rate * o.force_rate /
                    (robot.mass() * robot.mass() * o.position_noise * o.position_noise * dt),
                1.0 / 6.0);
+  // The estimate's noise: the steady filter's d̂ moves by ≈ 2·M·ω_o²·σ; kept below ≈ 2.8 % of the
+  // weight (ω_o ≤ √(κ·g/σ)), a noisier sensor gets a slower filter. κ = 0.0138 leaves the
+  // filter of a 10 µm sensor as the weight rule makes it (115 rad/s) and gives a 100 µm one
+  // 37 rad/s (force_rate ≈ 157 N/√s on the stand-in; measured: 490 N/√s there lets soft cables
+  // oscillate, 150 does not, docs/mpc.md "Robustness"). Only for a pose measurement.
+  if (!(o.velocity_noise > 0.0)) {
+    const double omega_noise =
+        std::sqrt(kEstimateNoiseOfWeight * robot.gravity() / o.position_noise);
+    const double omega_noise_r =
+        std::sqrt(kEstimateNoiseOfWeight * robot.gravity() / o.orientation_noise);
+    o.force_rate = std::min(
+        o.force_rate, robot.mass() * std::pow(omega_noise, 3) * o.position_noise * std::sqrt(dt));
+    o.moment_rate = std::min(
+        o.moment_rate, inertia * std::pow(omega_noise_r, 3) * o.orientation_noise * std::sqrt(dt));
+    omega_observer = std::min(omega_observer, omega_noise);
+  }
   if (knowledge.has_winches) {
     const double omega_max = omega_mode / kObserverModeSeparation;
     const double cube = omega_max * omega_max * omega_max;

@@ -248,6 +248,17 @@ TEST(MpcAsBuilt, TheProfileDerivesTheBandwidthFromTheModeAndTheWeightsFromTheBan
               std::pow(ideal.kp_translation / winch.kp_translation, 2),
               1e-9 * s0.weight_pose[0] / s1.weight_pose[0]);
   EXPECT_NEAR(winch.kp_translation, std::pow(2.0 * std::numbers::pi * winch.bandwidth_hz, 2), 1e-9);
+  // A sensor 10× noisier gets a slower filter: its disturbance estimate's noise, ≈ 2·M·ω_o²·σ,
+  // stays at the same share of the weight (ω_o ∝ σ^(-1/2)).
+  AsBuiltKnowledge noisy = knowledge;
+  noisy.position_noise = noisy.orientation_noise = 1e-4;
+  knowledge.position_noise = knowledge.orientation_noise = 1e-5;
+  AsBuiltDerivation quiet_rule, noisy_rule;
+  (void)as_built_mpc_settings(*robot, start, knowledge, kPeriod, &quiet_rule);
+  (void)as_built_mpc_settings(*robot, start, noisy, kPeriod, &noisy_rule);
+  EXPECT_LT(noisy_rule.observer_bandwidth_hz, 0.5 * quiet_rule.observer_bandwidth_hz);
+  const double omega = 2.0 * std::numbers::pi * noisy_rule.observer_bandwidth_hz;
+  EXPECT_NEAR(2.0 * omega * omega * 1e-4, 2.0 * 0.0138 * robot->gravity(), 1e-6);
 }
 
 }  // namespace
