@@ -25,6 +25,7 @@ struct InspectArgs {
   std::vector<double> pose;
   std::optional<double> sag_mass_per_length;  //!< --sag, kg/m
   std::optional<double> sag_stiffness;        //!< --stiffness, N
+  std::string plant;  // --plant SCENARIO: its plant's cable–drum modes, the as-built MPC's rule
 };
 int run_inspect(const InspectArgs& args);
 

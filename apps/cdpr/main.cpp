@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
                           "static tensions with sagging cables of this mass per length (kg/m)");
   cmd_inspect->add_option("--stiffness", inspect.sag_stiffness,
                           "with --sag: the cables' EA (N; default inextensible)");
+  cmd_inspect->add_option("--plant", inspect.plant,
+                          "scenario whose plant's winches give cable_drum_modes_hz (and, with "
+                          "profile: as_built, the MPC rule's choices)");
 
   SimulateArgs simulate;
   auto* cmd_sim =

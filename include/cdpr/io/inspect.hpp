@@ -32,5 +32,13 @@ struct InspectSag {
 //! Throws InputError (field "sag" or "stiffness") for a negative mass or a stiffness ≤ 0.
 std::string inspect_json(const model::RobotModel& model, const PoseVector& x,
                          const InspectSag& sag);
+struct Scenario;
+//! As above; with `plant_scenario` (`cdpr inspect --plant SCENARIO`) also the linearised
+//! platform + drums + elastic cables of its plant's nominal winches at x (analysis::
+//! cable_drum_modes): `cable_drum_modes_hz`, `modes_hz`, `modes_drum_energy_share` (empty
+//! `cable_drum_modes_hz` without winches), and with `profile: as_built` the rule's choices
+//! (`mpc_as_built`: bandwidth_hz, kp/kd_translation, horizon, weights; docs/gains.md).
+std::string inspect_json(const model::RobotModel& model, const PoseVector& x,
+                         const Scenario* plant_scenario);
 
 }  // namespace cdpr::io
