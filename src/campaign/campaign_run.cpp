@@ -101,7 +101,7 @@ CampaignOutcome run_campaign(const io::Campaign& campaign, const CampaignOptions
     };
     const mpi::MpiOutcome m = mpi::run(campaign, sinks);
     outcome.ranks = m.size;
-    outcome.writer = m.rank == 0;
+    outcome.writer = m.rank == 0 && m.refusal_exit_code == 0;  // a refused rank 0 wrote nothing
     outcome.worker_exit_code = m.refusal_exit_code;
   } else {
     RunQueue queue(open_store());

@@ -162,10 +162,21 @@ MpiOutcome run(const io::Campaign& campaign, const Sinks& sinks) {
       refusal = std::current_exception();
     }
   }
+  if (refusal) {
+    // Said here, before any rank can stop: mpirun may end the job as soon as one rank exits, so
+    // a line printed after run() returns (by the CLI) was sometimes lost on a loaded machine.
+    try {
+      std::rethrow_exception(refusal);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "cdpr: %s\n", e.what());
+    } catch (...) {
+      std::fprintf(stderr, "cdpr: campaign refused (unknown error)\n");
+    }
+    std::fflush(stderr);
+  }
   check(MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
   if (code != 0) {
     MPI_Finalize();
-    if (refusal) std::rethrow_exception(refusal);
     outcome.refusal_exit_code = code;
     return outcome;
   }

@@ -28,9 +28,9 @@ struct CampaignOptions {
 };
 
 struct CampaignOutcome {
-  bool writer = true;  //!< this process wrote DIR (false: an MPI worker rank)
-  //! An MPI worker rank: 0, or the exit code of rank 0's refusal before any run (2 bad input,
-  //! 1 I/O), so that every rank (and mpirun) exits with it. Rank 0 throws the error itself.
+  bool writer = true;  //!< this process wrote DIR (false: an MPI worker rank, or a refusal)
+  //! Under MPI: 0, or the exit code of rank 0's refusal before any run (2 bad input, 1 I/O), so
+  //! that every rank (and mpirun) exits with it; rank 0 has printed the refusal (mpi_driver.hpp).
   int worker_exit_code = 0;
   int ranks = 1;
   std::size_t runs = 0, failed = 0, skipped = 0;  //!< this session; skipped: done before

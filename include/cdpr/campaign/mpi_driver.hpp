@@ -25,8 +25,10 @@ struct Sinks {
 
 struct MpiOutcome {
   int rank = 0, size = 1;
-  //! Worker ranks: the exit code of rank 0's refusal of the campaign (its `pending` threw before
-  //! any run: 2 for an InputError, 1 otherwise), 0 when it ran. Rank 0 rethrows the error.
+  //! Every rank: the exit code of rank 0's refusal of the campaign (its `pending` threw before
+  //! any run: 2 for an InputError, 1 otherwise), 0 when it ran. Rank 0 prints the refusal's line
+  //! (`cdpr: …`) on stderr before any rank can stop — mpirun may end the job as soon as one rank
+  //! exits, so a line printed later could be lost — and does not rethrow.
   int refusal_exit_code = 0;
 };
 
