@@ -13,11 +13,14 @@
 #include <sstream>
 
 #include "cdpr/core/error.hpp"
+#include "posix_write.hpp"
 
 namespace cdpr::campaign {
 namespace fs = std::filesystem;
 
 namespace {
+
+using detail::write_all;
 
 constexpr const char* kManifestFormat = "1";
 
@@ -30,18 +33,6 @@ std::map<std::string, std::string> manifest_fields(const std::string& text) {
     if (colon != std::string::npos) fields[line.substr(0, colon)] = line.substr(colon + 2);
   }
   return fields;
-}
-
-void write_all(int fd, const std::string& text, const std::string& path) {
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw Error(path + ": write failed (" + std::strerror(errno) + ")");
-    }
-    written += static_cast<std::size_t>(n);
-  }
 }
 
 }  // namespace

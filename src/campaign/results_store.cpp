@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "cdpr/core/error.hpp"
+#include "posix_write.hpp"
 #include "cdpr/io/campaign_file.hpp"
 #include "cdpr/io/csv.hpp"
 
@@ -23,6 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using detail::write_all;
+
 constexpr const char* kTimingHeader = "run,wall_seconds,cpu_seconds,worker";
 
 std::string read_all(const fs::path& path) {
@@ -30,18 +33,6 @@ std::string read_all(const fs::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-void write_all(int fd, const std::string& text, const std::string& path) {
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw Error(path + ": write failed (" + std::strerror(errno) + ")");
-    }
-    written += static_cast<std::size_t>(n);
-  }
 }
 
 int open_append(const fs::path& path) {

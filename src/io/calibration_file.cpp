@@ -9,38 +9,13 @@
 #include <vector>
 
 #include "cdpr/core/error.hpp"
+#include "csv_cells.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
 namespace {
 
 constexpr std::array<std::string_view, 6> kPoseColumns = {"x", "y", "z", "roll", "pitch", "yaw"};
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(
-        trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-std::string shown(std::string_view cell) {
-  if (cell.empty()) return "an empty cell";
-  return std::string(cell.size() > 40 ? cell.substr(0, 40) : cell) +
-         (cell.size() > 40 ? "..." : "");
-}
 
 double parse_cell(std::string_view cell, const std::string& column, const std::string& unit,
                   const std::string& file, int line) {
@@ -50,7 +25,7 @@ double parse_cell(std::string_view cell, const std::string& column, const std::s
   errno = 0;
   const double value = text.empty() ? 0.0 : std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value))
-    throw InputError(column, shown(cell), expected, file, line);
+    throw InputError(column, detail::shown_cell(cell), expected, file, line);
   return value;
 }
 
@@ -70,12 +45,12 @@ analysis::CalibrationMeasurements parse_calibration_csv(const std::string& text,
   std::size_t start = 0;
   while (start <= text.size()) {
     const std::size_t newline = text.find('\n', start);
-    const std::string_view line = trim(std::string_view(text).substr(
+    const std::string_view line = detail::trim_cell(std::string_view(text).substr(
         start, newline == std::string::npos ? std::string::npos : newline - start));
     start = newline == std::string::npos ? text.size() + 1 : newline + 1;
     ++line_number;
     if (line.empty() || line.front() == '#') continue;
-    const std::vector<std::string_view> cells = split_commas(line);
+    const std::vector<std::string_view> cells = detail::split_commas(line);
     if (!header_seen) {
       with_poses = cells.size() == columns.size() + kPoseColumns.size();
       bool matches = with_poses || cells.size() == columns.size();
@@ -83,7 +58,7 @@ analysis::CalibrationMeasurements parse_calibration_csv(const std::string& text,
       for (std::size_t c = 0; matches && c < first; ++c) matches = cells[c] == kPoseColumns[c];
       for (std::size_t c = first; matches && c < cells.size(); ++c)
         matches = cells[c] == columns[c - first];
-      if (!matches) throw InputError("header", shown(line), header_text, file, line_number);
+      if (!matches) throw InputError("header", detail::shown_cell(line), header_text, file, line_number);
       header_seen = true;
       continue;
     }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "csv_cells.hpp"
 #include "yaml_util.hpp"
 
 namespace cdpr::io {
@@ -14,44 +15,17 @@ namespace {
 constexpr std::array<std::string_view, 7> kColumns = {"t", "x", "y", "z", "roll", "pitch", "yaw"};
 constexpr std::array<std::string_view, 7> kUnits = {"s", "m", "m", "m", "rad", "rad", "rad"};
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    cells.push_back(
-        trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-std::string shown(std::string_view cell) {
-  if (cell.empty()) return "an empty cell";
-  if (!detail::is_valid_utf8(cell)) return detail::describe_invalid_utf8(cell);
-  return std::string(cell.size() > 40 ? cell.substr(0, 40) : cell) +
-         (cell.size() > 40 ? "..." : "");
-}
-
 // A finite decimal number, the whole cell (strtod also reads "nan" and "inf": refused).
 double parse_cell(std::string_view cell, std::size_t column, const std::string& file, int line) {
   const std::string text(cell);
   const std::string field(kColumns[column]);
   const std::string expected = "a finite number (" + std::string(kUnits[column]) + ")";
-  if (text.empty()) throw InputError(field, shown(cell), expected, file, line);
+  if (text.empty()) throw InputError(field, detail::shown_cell(cell), expected, file, line);
   char* end = nullptr;
   errno = 0;
   const double value = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value))
-    throw InputError(field, shown(cell), expected, file, line);
+    throw InputError(field, detail::shown_cell(cell), expected, file, line);
   return value;
 }
 
@@ -69,16 +43,16 @@ std::vector<trajectory::TimedPose> parse_trajectory_csv(const std::string& text,
   const std::string header_text = "the header t,x,y,z,roll,pitch,yaw";
   while (start <= text.size()) {
     const std::size_t newline = text.find('\n', start);
-    const std::string_view line = trim(std::string_view(text).substr(
+    const std::string_view line = detail::trim_cell(std::string_view(text).substr(
         start, newline == std::string::npos ? std::string::npos : newline - start));
     start = newline == std::string::npos ? text.size() + 1 : newline + 1;
     ++line_number;
     if (line.empty() || line.front() == '#') continue;
-    const std::vector<std::string_view> cells = split_commas(line);
+    const std::vector<std::string_view> cells = detail::split_commas(line);
     if (!header_seen) {
       bool matches = cells.size() == kColumns.size();
       for (std::size_t c = 0; matches && c < cells.size(); ++c) matches = cells[c] == kColumns[c];
-      if (!matches) throw InputError("header", shown(line), header_text, file, line_number);
+      if (!matches) throw InputError("header", detail::shown_cell(line), header_text, file, line_number);
       header_seen = true;
       continue;
     }
