@@ -55,6 +55,12 @@ cmake --build build-sanitize -j "$jobs"
 # study reading the CLI's outputs. The sanitizer run keeps every other test, long loops shortened.
 sanitizer_skips='^MpcRealtime\.|^CliCampaign\.(TwoShardsTogether|SigkillThenResume|ARowEqualsTheSingleRun|JobsOneGivesEveryRun)'
 sanitizer_skips+='|^QpDump\.DumpedProblemsAreCanonical|^CliCompareEndToEnd\.ThePythonStudyReads'
+# Also left to the Release run (60–150 s each under ASan, numbers checks of whole closed loops
+# whose code the sanitized unit tests cover): the encoder loop against the pose loop, the C
+# example's loop against `cdpr simulate` bit for bit (the C API keeps its sanitized CApi.* tests),
+# the light robot's offset-free loop, and the CSV-quoting check of ladder.csv through Python.
+sanitizer_skips+='|^EncoderSensing\.ClosedLoopOnEncoders|^Controllers/CExample\.'
+sanitizer_skips+='|^ScaledDefaultsTest\.OffsetFreeMpcWithDefaultsTracksALightRobot|^cdpr_csv_quoting$'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs" -LE slow -E "$sanitizer_skips"
 

@@ -19,6 +19,7 @@
 #include "cdpr/io/scenario_file.hpp"
 #include "cdpr/io/study.hpp"
 #include "support/paths.hpp"
+#include "support/short_loops.hpp"
 
 namespace cdpr::io {
 namespace {
@@ -114,7 +115,8 @@ std::vector<NumericKey> numeric_keys(const YAML::Node& document) {
 // wrong.
 std::string run_like_the_cli(const Scenario& loaded) {
   Scenario scenario = loaded;
-  scenario.simulation.duration = std::min(0.05, scenario.make_reference()->duration());
+  scenario.simulation.duration =
+      std::min(test::loop_seconds(0.05, 0.02), scenario.make_reference()->duration());
   try {
     const analysis::PreflightReport preflight =
         analysis::preflight(*scenario.robot, *scenario.make_reference(), scenario.tension);
@@ -125,9 +127,13 @@ std::string run_like_the_cli(const Scenario& loaded) {
       (void)timeseries_csv(runs.back().result.record);
       (void)metrics_json(runs.back().metrics, runs.back().result, runs.back().controller);
     }
-    std::vector<ReplayRun> replay;
-    for (const RunOutput& run : runs) replay.push_back(replay_run(run));
-    (void)replay_html(scenario, replay);
+    // The replay page (≈ 1 MB of text) dominates under the sanitizers, where the page's writer
+    // keeps its own tests; the Release build writes it for every variant.
+    if (!test::kShortLoops) {
+      std::vector<ReplayRun> replay;
+      for (const RunOutput& run : runs) replay.push_back(replay_run(run));
+      (void)replay_html(scenario, replay);
+    }
   } catch (const InputError&) {
     return "";  // exit 2
   } catch (const std::exception& e) {
@@ -147,7 +153,7 @@ void sweep(const std::string& text, const std::vector<double>& values, std::uint
   for (const NumericKey& key : keys) {
     std::vector<double> tried = values;
     // Seeded magnitudes anywhere in the double range, of either sign.
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < (test::kShortLoops ? 1 : 4); ++k)
       tried.push_back((negative(random) ? -1.0 : 1.0) * std::pow(10.0, exponent(random)));
     for (const double value : tried) {
       YAML::Node variant = YAML::Clone(document);
