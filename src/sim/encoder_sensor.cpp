@@ -100,13 +100,7 @@ void EncoderSensor::reset(double /*t0*/, const Plant& plant, control::PlatformSt
 void EncoderSensor::measure(double /*t*/, const Plant& plant, control::PlatformState& out) {
   measure_lengths(plant, out.pose);
   estimate(out);
-  TwistVector difference;
-  difference.head<3>() = (out.pose.position_world - previous_.position_world) / period_;
-  difference.tail<3>() =
-      rotation_vector(out.pose.rotation * previous_.rotation.transpose()) / period_;
-  estimate_ += alpha_ * (difference - estimate_);
-  previous_ = out.pose;
-  out.twist = estimate_;
+  out.twist = filtered_difference_step(out.pose, previous_, estimate_, period_, alpha_);
   out.cable_length_changes = plant.encoder_length_changes();
   out.cable_length_change_rates = plant.encoder_length_change_rates();
 }

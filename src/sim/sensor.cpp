@@ -59,16 +59,21 @@ void NoisySensor::reset(double /*t0*/, const Plant& plant, control::PlatformStat
   copy_encoders(plant, out);
 }
 
+const TwistVector& filtered_difference_step(const model::PlatformPose& now,
+                                            model::PlatformPose& previous, TwistVector& estimate,
+                                            double period, double alpha) {
+  TwistVector difference;
+  difference.head<3>() = (now.position_world - previous.position_world) / period;
+  difference.tail<3>() = rotation_vector(now.rotation * previous.rotation.transpose()) / period;
+  estimate += alpha * (difference - estimate);
+  previous = now;
+  return estimate;
+}
+
 void NoisySensor::measure(double /*t*/, const Plant& plant, control::PlatformState& out) {
   noisy_pose(plant, out.pose);
   out.pose_vector = out.pose.to_vector();
-  TwistVector difference;
-  difference.head<3>() = (out.pose.position_world - previous_.position_world) / period_;
-  difference.tail<3>() =
-      rotation_vector(out.pose.rotation * previous_.rotation.transpose()) / period_;
-  estimate_ += alpha_ * (difference - estimate_);
-  previous_ = out.pose;
-  out.twist = estimate_;
+  out.twist = filtered_difference_step(out.pose, previous_, estimate_, period_, alpha_);
   copy_encoders(plant, out);
 }
 

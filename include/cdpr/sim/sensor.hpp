@@ -46,6 +46,13 @@ struct SensingSettings {
   double length_noise = 0.0;  //!< σ_l of each encoder length, m (source encoders)
 };
 
+//! One step of the filtered-difference velocity estimate both measured-pose sensors use: the
+//! twist [ṗ; ω_world] by differencing `now` against `previous` over `period` (s), low-passed with
+//! gain `alpha` into `estimate`; `previous` becomes `now`. Returns the new estimate.
+const TwistVector& filtered_difference_step(const model::PlatformPose& now,
+                                            model::PlatformPose& previous, TwistVector& estimate,
+                                            double period, double alpha);
+
 class NoisySensor final : public Sensor {
  public:
   //! `control_period` T (s); `generator`: this stage's share of the run's seed. Throws
